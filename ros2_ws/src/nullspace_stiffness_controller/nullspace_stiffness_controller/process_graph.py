@@ -1,0 +1,221 @@
+"""Start, watch and stop ROS 2 node processes on a private, loopback-only DDS domain.
+
+This is the project's stand-in for ``ros2 launch`` (launch_ros is not installable from PyPI):
+the launch scripts, the experiment runner and the integration tests all start nodes through it.
+It imports no rclpy: it only manages operating-system processes and their environment.
+
+Every process started here gets ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` (DDS never leaves
+loopback) and the ``ROS_DOMAIN_ID`` of its graph, so parallel runs do not see each other.
+"""
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Iterable, Mapping, Sequence
+
+#: Largest ROS_DOMAIN_ID that is valid on every platform with the default port mapping.
+MAX_DOMAIN_ID = 101
+
+
+class NodeStartError(RuntimeError):
+    """A node process exited or did not report ready in time; the message carries its log tail."""
+
+
+def pick_domain_id(seed: int | None = None) -> int:
+    """A ROS_DOMAIN_ID in [1, MAX_DOMAIN_ID] derived from the process id (and an optional seed).
+
+    Integration tests call this once per graph so that concurrent test runs on one machine
+    (CI next to a developer session) use different domains.
+    """
+    seed = os.getpid() if seed is None else seed
+    pick_domain_id.counter = getattr(pick_domain_id, "counter", 0) + 1
+    return 1 + (seed * 31 + pick_domain_id.counter * 7) % MAX_DOMAIN_ID
+
+
+def ros_env(domain_id: int, extra: Mapping[str, str] | None = None) -> dict[str, str]:
+    """The environment of a node process: this one's, plus loopback-only discovery and the domain."""
+    env = dict(os.environ)
+    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    env["ROS_DOMAIN_ID"] = str(int(domain_id))
+    env.pop("ROS_STATIC_PEERS", None)
+    env["PYTHONUNBUFFERED"] = "1"
+    env.setdefault("RCUTILS_COLORIZED_OUTPUT", "0")
+    env.setdefault("RCUTILS_CONSOLE_OUTPUT_FORMAT", "[{severity}] [{name}]: {message}")
+    if extra:
+        env.update(extra)
+    return env
+
+
+def executable(package: str, name: str) -> list[str]:
+    """Command that runs console script ``name`` of ``package``, as ``ros2 run`` would.
+
+    Looks in ``<prefix>/lib/<package>/<name>`` (the ament layout) through the ament index;
+    falls back to ``python -m <package>.<module>`` via the script's entry point when the
+    workspace is not installed (e.g. running from a source tree).
+    """
+    try:
+        from ament_index_python.packages import get_package_prefix
+
+        path = Path(get_package_prefix(package)) / "lib" / package / name
+        if path.exists():
+            return [str(path)]
+    except Exception:  # noqa: BLE001 - ament index missing or package not found
+        pass
+    found = shutil.which(name)
+    if found:
+        return [found]
+    raise FileNotFoundError(
+        f"executable {name!r} of package {package!r} not found: run scripts/setup.sh "
+        "and source scripts/env.sh")
+
+
+def ros_args(node_args: Mapping[str, object] | None = None,
+             remaps: Mapping[str, str] | None = None,
+             params_file: str | os.PathLike | None = None,
+             name: str | None = None) -> list[str]:
+    """``--ros-args`` for a node: ``-p name:=value``, ``-r from:=to``, ``--params-file``.
+
+    Lists become YAML flow sequences (``[1.0, 2.0]``), booleans ``true``/``false``.
+    """
+    out = ["--ros-args"]
+    if name:
+        out += ["-r", f"__node:={name}"]
+    if params_file:
+        out += ["--params-file", str(params_file)]
+    for key, value in (node_args or {}).items():
+        out += ["-p", f"{key}:={_yaml_scalar(value)}"]
+    for src, dst in (remaps or {}).items():
+        out += ["-r", f"{src}:={dst}"]
+    return out
+
+
+def _yaml_scalar(value: object) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(_yaml_scalar(v) for v in value) + "]"
+    if isinstance(value, float):
+        return repr(value)
+    if isinstance(value, str):
+        return value if value else "''"
+    return str(value)
+
+
+class NodeProcess:
+    """One node process; output goes to a log file that can be waited on and read back."""
+
+    def __init__(self, name: str, cmd: Sequence[str], env: Mapping[str, str],
+                 log_dir: str | os.PathLike | None = None):
+        self.name = name
+        self.cmd = list(cmd)
+        log_dir = Path(log_dir) if log_dir else Path(tempfile.mkdtemp(prefix="nsc_logs_"))
+        log_dir.mkdir(parents=True, exist_ok=True)
+        self.log_path = log_dir / f"{name}.log"
+        self._log = open(self.log_path, "wb")  # noqa: SIM115 - closed in stop()
+        self.proc = subprocess.Popen(self.cmd, env=dict(env), stdout=self._log,
+                                     stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+                                     start_new_session=True)
+
+    @property
+    def alive(self) -> bool:
+        return self.proc.poll() is None
+
+    def log(self) -> str:
+        self._log.flush()
+        return self.log_path.read_text(errors="replace")
+
+    def log_tail(self, lines: int = 40) -> str:
+        return "\n".join(self.log().splitlines()[-lines:])
+
+    def wait_for(self, pattern: str, timeout: float = 30.0) -> re.Match:
+        """Block until ``pattern`` (a regex) appears in the log; raise NodeStartError if the
+        process exits first or the time runs out."""
+        rx = re.compile(pattern)
+        deadline = time.monotonic() + timeout
+        while True:
+            match = rx.search(self.log())
+            if match:
+                return match
+            if not self.alive:
+                raise NodeStartError(f"{self.name} exited with code {self.proc.returncode} "
+                                     f"before {pattern!r}; log:\n{self.log_tail()}")
+            if time.monotonic() > deadline:
+                raise NodeStartError(f"{self.name}: no {pattern!r} within {timeout:.0f} s; "
+                                     f"log:\n{self.log_tail()}")
+            time.sleep(0.05)
+
+    def send_signal(self, sig: int) -> None:
+        if self.alive:
+            os.killpg(self.proc.pid, sig)
+
+    def stop(self, timeout: float = 10.0, sig: int = signal.SIGINT) -> int:
+        """Ask the node to stop (SIGINT, like Ctrl-C), escalate to SIGTERM then SIGKILL."""
+        for s, t in ((sig, timeout), (signal.SIGTERM, 3.0), (signal.SIGKILL, 3.0)):
+            if not self.alive:
+                break
+            try:
+                os.killpg(self.proc.pid, s)
+            except ProcessLookupError:
+                break
+            try:
+                self.proc.wait(t)
+            except subprocess.TimeoutExpired:
+                continue
+        self.proc.wait()
+        self._log.close()
+        return self.proc.returncode
+
+
+class ProcessGraph:
+    """A set of node processes sharing one private DDS domain; a context manager that always
+    stops every process it started (also on exceptions and KeyboardInterrupt)."""
+
+    def __init__(self, domain_id: int | None = None, log_dir: str | os.PathLike | None = None,
+                 extra_env: Mapping[str, str] | None = None):
+        self.domain_id = pick_domain_id() if domain_id is None else int(domain_id)
+        self.log_dir = Path(log_dir) if log_dir else Path(tempfile.mkdtemp(prefix="nsc_graph_"))
+        self.env = ros_env(self.domain_id, extra_env)
+        self.nodes: dict[str, NodeProcess] = {}
+
+    def start(self, name: str, cmd: Sequence[str], ready: str | None = None,
+              timeout: float = 30.0) -> NodeProcess:
+        """Start ``cmd`` as node process ``name``; if ``ready`` is a regex, wait for it in the log."""
+        proc = NodeProcess(name, cmd, self.env, self.log_dir)
+        self.nodes[name] = proc
+        if ready:
+            proc.wait_for(ready, timeout)
+        return proc
+
+    def start_node(self, package: str, exe: str, name: str | None = None,
+                   params: Mapping[str, object] | None = None,
+                   remaps: Mapping[str, str] | None = None,
+                   params_file: str | os.PathLike | None = None,
+                   ready: str | None = None, timeout: float = 30.0) -> NodeProcess:
+        """``ros2 run package exe --ros-args ...`` as a managed process."""
+        cmd = executable(package, exe) + ros_args(params, remaps, params_file, name)
+        return self.start(name or exe, cmd, ready, timeout)
+
+    def start_python(self, name: str, code: str, ready: str | None = None,
+                     timeout: float = 30.0) -> NodeProcess:
+        """Run inline Python ``code`` as a process of the graph (used by tests and probes)."""
+        return self.start(name, [sys.executable, "-c", code], ready, timeout)
+
+    def dead(self) -> list[NodeProcess]:
+        return [p for p in self.nodes.values() if not p.alive]
+
+    def stop(self, names: Iterable[str] | None = None, timeout: float = 10.0) -> dict[str, int]:
+        names = list(names) if names is not None else list(reversed(list(self.nodes)))
+        return {n: self.nodes[n].stop(timeout) for n in names if n in self.nodes}
+
+    def __enter__(self) -> "ProcessGraph":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.stop()

@@ -1,0 +1,1 @@
+"""PyBullet stand-in for the Yaskawa MotoPlus link of the SIA10F: joint streaming, locking, joint compliance, tool force, emulated laser sensor."""

@@ -10,6 +10,9 @@ ROOT="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$ROOT"
 FORCE=0; [ "${1:-}" = "--force" ] && FORCE=1
 log() { echo "[setup] $*"; }
+# One set-up at a time per checkout (parallel test runs would otherwise race on colcon build).
+exec 9>"$ROOT/.setup.lock"
+flock 9
 
 if [ -f /opt/ros/jazzy/setup.bash ] && [ "${NSC_USE_VENV:-0}" != "1" ]; then
   log "using the ROS 2 Jazzy install at /opt/ros/jazzy"

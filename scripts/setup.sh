@@ -17,6 +17,10 @@ flock 9
 if [ -f /opt/ros/jazzy/setup.bash ] && [ "${NSC_USE_VENV:-0}" != "1" ]; then
   log "using the ROS 2 Jazzy install at /opt/ros/jazzy"
   set +u; source /opt/ros/jazzy/setup.bash; set -u
+  if ! python3 -c "import pinocchio, pybullet, mcap, mcap_ros2, rosbags, pywt, scipy, matplotlib, hypothesis, tqdm, pytest" 2>/dev/null; then
+    log "installing the non-ROS Python packages of requirements-ros-host.txt"
+    python3 -m pip install -q -r requirements-ros-host.txt
+  fi
 else
   PY="${NSC_PYTHON:-python3.11}"
   command -v "$PY" >/dev/null || { echo "[setup] $PY not found: Python 3.11 is required" >&2; exit 1; }
@@ -43,6 +47,13 @@ else
   set +u; source .venv/bin/activate; set -u
   # Trap 1: cmake must find the venv as an ament prefix.
   export AMENT_PREFIX_PATH="$VIRTUAL_ENV" CMAKE_PREFIX_PATH="$VIRTUAL_ENV"
+fi
+
+# Optional: tcpdump lets the test suite check that no DDS packet leaves loopback.
+if ! command -v tcpdump >/dev/null && [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null; then
+  log "installing tcpdump (for the loopback-only test)"
+  { apt-get install -y -q tcpdump || { apt-get update -q && apt-get install -y -q tcpdump; }; } >/dev/null 2>&1 \
+    || log "could not install tcpdump: the loopback test will be skipped"
 fi
 
 # Rebuild when any package's build inputs changed (sources are symlinked, so Python edits

@@ -10,6 +10,8 @@ bool valid
 string reason
 
 # Estimated stiffness K_x (N/m for translations) and its inverse, the compliance C_x (m/N).
+# Method wavelet_column measures one displacement direction C_x F only, not a full matrix: it
+# leaves both empty and reports the deviation fields below.
 StiffnessMatrix stiffness
 StiffnessMatrix compliance
 
@@ -38,3 +40,18 @@ uint32 sample_count
 # P1 eq. (8) K_x = J+^T K_q J+, and the compliance model K_x = (J K_q^-1 J^T)^-1.
 StiffnessMatrix model_paper
 StiffnessMatrix model_compliance
+
+# Method wavelet_column (P1 Figs 12-13: one constant force during null-space motion): deviation
+# e(t) = |dx_lowpassed(t) - K_x(q(t))^-1 F| between the wavelet-low-passed measured displacement
+# and each model's displacement, its maximum and RMS over the run (m). NaN for the other methods.
+float64 deviation_max_compliance
+float64 deviation_rms_compliance
+float64 deviation_max_paper
+float64 deviation_rms_paper
+# Wavelet approximation level actually used (P1: 10; less for a short series); 0 for other methods.
+uint8 wavelet_level
+# Method online_rls: time constant T of the exponential forgetting (s), about the lag of the
+# estimate behind a drifting K_x; 0 for other methods.
+float64 time_constant
+# Time span of the samples behind the estimate (s).
+float64 duration

@@ -1,0 +1,230 @@
+"""``nullspace_controller``: null-space stiffness control at 1 kHz (thin rclpy layer).
+
+Subscribes ``joint_states`` (sensor-data QoS), ``desired_stiffness`` (StiffnessMatrix) and
+``tcp_target`` (PoseStamped); publishes ``joint_commands`` (JointState of the active joints) every
+cycle, ``controller_state`` at state_rate and ``/diagnostics`` at 1 Hz; service ``enable``
+(SetBool: null-space motion on/off). The maths is in :mod:`command_integrator` and ``core``.
+
+What drives a cycle (``loop_mode``):
+- wall: a dedicated thread with absolute-deadline sleeps (:mod:`control_loop`) at ``rate``;
+- timer: an rclpy timer in the executor at ``rate`` (kept to compare with wall);
+- joint_states (``auto`` under use_sim_time): every joint_states message is answered with a
+  command stamped with the message's stamp (the bridge's lockstep); the configuration advances
+  one cycle per 1/rate of stamp time, i.e. once per 1 ms of SIM time at 1 kHz.
+"""
+from __future__ import annotations
+
+import sys
+import time
+
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import PoseStamped
+from rcl_interfaces.msg import SetParametersResult
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+from sensor_msgs.msg import JointState
+from std_srvs.srv import SetBool
+from stiffness_msgs.msg import ControllerState, StiffnessMatrix
+
+from . import controller_messages as msgs
+from .control_loop import DeadlineLoop
+from .controller_params import check_all
+from .controller_runtime import ControllerRuntime
+from .loop_stats import LoopStats
+from .polled_subscription import PolledSubscription
+from .ros_parameters import declare_all
+from .stiffness_input import check_axes
+
+
+class NullspaceController(Node):
+    """Wires topics, services and parameters to a :class:`ControllerRuntime`."""
+
+    def __init__(self):
+        super().__init__("nullspace_controller")
+        values = {k: (list(v) if not isinstance(v, (str, bool, int, float)) else v)
+                  for k, v in declare_all(self).items()}
+        reason = check_all(values)
+        if reason:
+            raise SystemExit(f"nullspace_controller: invalid parameters: {reason}")
+        self.rt = ControllerRuntime(values, self.get_logger())
+        mode = values["loop_mode"]
+        if mode == "auto":
+            mode = "joint_states" if self.get_parameter("use_sim_time").value else "wall"
+        self.mode = mode
+        self.period = 1.0 / values["rate"]
+        self.stats = LoopStats(window=int(values["rate"]))
+        self._last_stamp_cycle: float | None = None
+        self._control_started = False
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+        self.add_post_set_parameters_callback(self._post_set_parameters)
+        cmd_qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+        self.cmd_pub = self.create_publisher(JointState, "joint_commands", cmd_qos)
+        self.state_pub = self.create_publisher(ControllerState, "controller_state", 10)
+        self.diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
+        self.js_poll = None
+        if self.mode == "joint_states":
+            self.create_subscription(JointState, "joint_states", self._on_joint_states,
+                                     qos_profile_sensor_data)
+        else:   # the loop reads joint_states itself, once per cycle (polled_subscription)
+            self.js_poll = PolledSubscription(self, JointState, "joint_states",
+                                              qos_profile_sensor_data)
+        self.create_subscription(StiffnessMatrix, "desired_stiffness", self._on_stiffness, 10)
+        self.create_subscription(PoseStamped, "tcp_target", self._on_target, 10)
+        self.create_service(SetBool, "enable", self._on_enable)
+        self.create_timer(1.0 / values["state_rate"], self._publish_state)
+        self.create_timer(1.0, self._publish_diagnostics)
+        self.loop = None
+        if self.mode == "timer":
+            self._timer_last: float | None = None
+            self.create_timer(self.period, self._timer_cycle)
+        if self.mode == "wall":
+            self.loop = DeadlineLoop(self.period, self._wall_cycle, self.stats,
+                                     on_error=self._on_loop_error,
+                                     priority=values["realtime_priority"])
+            self.context.on_shutdown(self.shutdown)
+            self.loop.start()
+            if self.loop.priority_error:
+                self.get_logger().warning(self.loop.priority_error)
+        self.get_logger().info(
+            f"nullspace_controller ready: mode {self.mode}, rate {values['rate']:g} Hz, active "
+            f"{values['active_joints']}, task {values['task_axes']}, objective "
+            f"{values['objective']}, waiting for joint_states")
+
+    # ------------------------------------------------------------------ time
+    def _now(self) -> float:
+        return self.get_clock().now().nanoseconds * 1e-9
+
+    # ------------------------------------------------------------------ cycles
+    def _wall_cycle(self, _t_mono: float) -> None:
+        if not self.context.ok():
+            return
+        msg = self.js_poll.take_latest()
+        if msg is not None:
+            self._on_joint_states(msg)
+        now = self.get_clock().now()
+        res = self.rt.cycle(now.nanoseconds * 1e-9, self.period)
+        if res is not None:
+            if not self._control_started:      # timing figures cover control, not start-up
+                self._control_started = True
+                self.stats.reset()
+            self.cmd_pub.publish(msgs.joint_command(now.to_msg(), self.rt.active, res.q_cmd,
+                                                    res.velocity))
+
+    def _timer_cycle(self) -> None:
+        """loop_mode timer: the same cycle from an rclpy timer (for comparison with wall)."""
+        start = time.monotonic()
+        self._wall_cycle(start)
+        self.stats.record(start, time.monotonic() - start)
+
+    def _stamp_cycle(self, stamp, t: float) -> None:
+        """joint_states mode: advance once per period of stamp time, answer every message."""
+        start = time.monotonic()
+        last = self._last_stamp_cycle
+        if last is None or t - last >= self.period * (1.0 - 1e-3) or t < last:
+            dt = self.period if last is None or t <= last else min(t - last, 10 * self.period)
+            res = self.rt.cycle(t, dt)
+            self._last_stamp_cycle = t
+        else:
+            res = self.rt.held()
+        if res is not None:
+            self.cmd_pub.publish(msgs.joint_command(stamp, self.rt.active, res.q_cmd,
+                                                    res.velocity))
+            self.stats.record(start, time.monotonic() - start)
+
+    # ------------------------------------------------------------------ subscriptions
+    def _on_joint_states(self, msg: JointState) -> None:
+        t = msgs.stamp_seconds(msg.header.stamp)
+        self.rt.on_joint_states(msg.name, msg.position, t, self._now())
+        if self.mode == "joint_states":
+            self._stamp_cycle(msg.header.stamp, t)
+
+    def _on_stiffness(self, msg: StiffnessMatrix) -> None:
+        reason = check_axes(msg.axes, self.rt.values["task_axes"])
+        if reason:
+            self.rt.reject(f"desired_stiffness topic: {reason}")
+            return
+        # The topic goes through the parameter: one validation path for both (and the parameter
+        # then shows the K_xd in effect).
+        result = self.set_parameters([rclpy.parameter.Parameter(
+            "desired_stiffness", rclpy.Parameter.Type.DOUBLE_ARRAY, [float(v) for v in msg.data])])
+        if not result[0].successful:
+            self.rt.reject(f"desired_stiffness topic: {result[0].reason}", log=False)
+
+    def _on_target(self, msg: PoseStamped) -> None:
+        x_d, reason = msgs.pose_to_task(msg.pose.position, msg.pose.orientation,
+                                        msg.header.frame_id, self.rt.values["task_axes"])
+        if x_d is None:
+            self.rt.reject(reason)
+        else:
+            self.rt.set_target(x_d)
+
+    def _on_enable(self, request: SetBool.Request, response: SetBool.Response):
+        self.rt.enabled = bool(request.data)
+        response.success = True
+        response.message = f"null-space motion {'enabled' if request.data else 'disabled'}"
+        self.get_logger().info(response.message)
+        return response
+
+    # ------------------------------------------------------------------ parameters
+    def _on_set_parameters(self, params) -> SetParametersResult:
+        values = dict(self.rt.values)
+        values.update({p.name: (list(p.value) if isinstance(p.value, (list, tuple)) or
+                                hasattr(p.value, "tolist") else p.value) for p in params})
+        reason = check_all(values, [p.name for p in params if p.name in values])
+        if reason:
+            self.rt.reject(reason)
+            return SetParametersResult(successful=False, reason=reason)
+        return SetParametersResult(successful=True)
+
+    def _post_set_parameters(self, params) -> None:
+        self.rt.apply({p.name: p.value for p in params if p.name in self.rt.values})
+
+    # ------------------------------------------------------------------ monitoring
+    def _publish_state(self) -> None:
+        self.state_pub.publish(self.rt.state_message(self.stats))
+
+    def _publish_diagnostics(self) -> None:
+        level, message, extra = self.rt.diagnostic_summary()
+        extra.update({"mode": self.mode, "overruns": self.loop.overruns if self.loop else 0})
+        self.diag_pub.publish(msgs.diagnostics(self.get_clock().now().to_msg(),
+                                               "nullspace_controller: loop", level, message,
+                                               self.stats.summary(), self.stats.window_rate(),
+                                               extra))
+
+    def _on_loop_error(self, exc: BaseException) -> None:
+        if self.context.ok():
+            self.rt.record_error(exc)
+
+    def shutdown(self) -> None:
+        if self.loop is not None:
+            self.loop.stop()
+
+
+def main(args=None) -> int:
+    # Short GIL switch interval: the loop thread must get the interpreter back within ~0.2 ms
+    # when it wakes while the executor thread is running a callback (default is 5 ms).
+    sys.setswitchinterval(2e-4)
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = NullspaceController()
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except SystemExit as exc:
+        print(exc, file=sys.stderr)
+        return 2
+    finally:
+        if node is not None:
+            node.shutdown()
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

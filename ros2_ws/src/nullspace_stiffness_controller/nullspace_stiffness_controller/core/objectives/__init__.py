@@ -1,0 +1,26 @@
+"""Objectives u(q) for the null-space step, behind one interface (objectives.base.Objective)."""
+from __future__ import annotations
+
+from .base import Objective, ObjectiveError
+from .offdiag import OffDiagonalObjective
+from .stiffness_error import StiffnessErrorObjective
+
+OBJECTIVES = {
+    OffDiagonalObjective.name: OffDiagonalObjective,
+    StiffnessErrorObjective.name: StiffnessErrorObjective,
+}
+
+
+def make_objective(name: str, model, K_xd, K_q=None, **options) -> Objective:
+    """Build an objective by name ("offdiag", "stiffness_error"); options go to its constructor."""
+    try:
+        cls = OBJECTIVES[name]
+    except KeyError:
+        raise ObjectiveError(f"unknown objective {name!r}: use one of {sorted(OBJECTIVES)}") from None
+    if cls is OffDiagonalObjective:
+        return cls(model, K_xd, K_q)
+    return cls(model, K_xd, K_q, **options)
+
+
+__all__ = ["Objective", "ObjectiveError", "OffDiagonalObjective", "StiffnessErrorObjective",
+           "OBJECTIVES", "make_objective"]

@@ -1,0 +1,77 @@
+"""The objective interface: a scalar u(q) to be DEcreased by self-motion, with its gradient.
+
+Every objective is a function of the task Jacobian J(q) (m x n) and its derivatives dJ/dq
+(plus constants such as K_q and the target K_xd). ``evaluate(J, dJ)`` is the one method a new
+objective must implement; dJ is a ``JacobianDerivatives``: ``dJ.contract(W)`` gives
+<W, dJ/dq_k>_F for all k in O(n) (what a chain-rule gradient needs), ``dJ.tensor`` the full
+(n, m, n) array. The controller step computes J and dJ once per cycle and passes them in, so an
+objective adds no kinematics calls. P1's off-diagonal norm, our stiffness error,
+and later P4's directional rigidity (a function of C_x = J K_q^-1 J^T) or P3's compliance tracking
+(a function of C_x and its target) all fit this shape.
+"""
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+
+import numpy as np
+
+
+class ObjectiveError(ValueError):
+    """An objective was configured with inconsistent data; the message says what to fix."""
+
+
+class Objective(ABC):
+    """u(q) [objective units] and grad u (n,) [objective units / rad] at a joint vector q [rad]."""
+
+    name: str = "objective"
+    units: str = ""
+
+    def __init__(self, model, K_xd: np.ndarray, K_q: np.ndarray | None = None):
+        self.model = model
+        self.K_q = None if K_q is None else self._check_square(K_q, model.n, "K_q")
+        self.set_target(K_xd)
+
+    @staticmethod
+    def _check_square(M, size: int, what: str) -> np.ndarray:
+        M = np.asarray(M, dtype=float)
+        if M.shape != (size, size):
+            raise ObjectiveError(f"{what} must be {size}x{size}, got {M.shape}")
+        if not np.all(np.isfinite(M)) or not np.allclose(M, M.T, rtol=1e-9, atol=0.0):
+            raise ObjectiveError(f"{what} must be finite and symmetric")
+        return 0.5 * (M + M.T)
+
+    def set_target(self, K_xd: np.ndarray) -> None:
+        """Set the desired tool stiffness K_xd (m x m, symmetric positive definite) [N/m]."""
+        K = self._check_square(K_xd, self.model.m, "K_xd")
+        if np.linalg.eigvalsh(K)[0] <= 0.0:
+            raise ObjectiveError("K_xd must be positive definite")
+        self.K_xd = K
+        self._on_target()
+
+    def _on_target(self) -> None:
+        """Hook for objectives that precompute something from K_xd."""
+
+    @abstractmethod
+    def evaluate(self, J: np.ndarray, dJ) -> tuple[float, np.ndarray]:
+        """(u, grad u) from J (m x n) and dJ/dq (a JacobianDerivatives)."""
+
+    def value_from_jacobian(self, J: np.ndarray) -> float:
+        """u from J alone (no derivatives); objectives override it with a cheaper formula."""
+        return self.evaluate(J, _ZeroDerivatives)[0]
+
+    def value_and_gradient(self, q) -> tuple[float, np.ndarray]:
+        return self.evaluate(*self.model.jacobian_and_derivatives(q))
+
+    def value(self, q) -> float:
+        return self.value_from_jacobian(self.model.jacobian(q))
+
+    def gradient(self, q) -> np.ndarray:
+        return self.value_and_gradient(q)[1]
+
+
+class _ZeroDerivatives:
+    """Stands in for dJ when only u is wanted: every contraction is zero."""
+
+    @staticmethod
+    def contract(W: np.ndarray) -> np.ndarray:
+        return np.zeros(W.shape[1])

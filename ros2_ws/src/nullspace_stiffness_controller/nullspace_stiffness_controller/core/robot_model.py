@@ -1,0 +1,274 @@
+"""Kinematics of a serial revolute arm from a URDF (Pinocchio), reduced to its active joints.
+
+`RobotModel` loads a URDF, locks a chosen set of joints at given angles
+(`pinocchio.buildReducedModel`), picks a tool frame and the task axes, and gives:
+
+- ``fk(q)``: task coordinates of the tool [m for x, y, z; rad for the rotation vector rx, ry, rz],
+- ``jacobian(q)``: J (m x n), rows of the LOCAL_WORLD_ALIGNED frame Jacobian selected by the task
+  axes (linear rows [m/rad], angular rows [rad/rad]), so that dx = J dq in base-aligned axes (the
+  angular rows map dq to the angular velocity, not to the derivative of the rotation vector),
+- ``jacobian_derivatives(q)``: dJ/dq_k, an (n, m, n) array, exact (closed form, see below),
+- ``pinv(J)``: a damped pseudo-inverse that is exact away from singularities and never NaN,
+- ``nullspace_projector(q)``: P = I - J+ J (eq 6 of P1).
+
+dJ/dq is exact and closed form, computed from J alone (jacobian_derivatives.py), so one
+controller step costs a single Pinocchio call (computeFrameJacobian, which also places the tool).
+"""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Sequence
+
+import math
+
+import numpy as np
+import pinocchio as pin
+from scipy.linalg import lapack
+
+from .jacobian_derivatives import DerivativePlan, JacobianDerivatives, derivative_tensor
+
+AXIS_ROWS = {"x": 0, "y": 1, "z": 2, "rx": 3, "ry": 4, "rz": 5}
+ROTATION_AXES = ("rx", "ry", "rz")
+URDF_RELATIVE = Path("robot_sim_bridge") / "urdf" / "sia10f.urdf"
+_LWA = pin.LOCAL_WORLD_ALIGNED
+
+
+class RobotModelError(ValueError):
+    """A robot model could not be built as asked; the message says what to change."""
+
+
+class RobotModel:
+    """A reduced serial revolute arm: FK, task Jacobian, its derivative, J+ and P, all in SI units.
+
+    q is always a numpy vector over ``active_joints`` [rad].
+    """
+
+    def __init__(self, model: pin.Model, tool_frame: str, task_axes: Sequence[str],
+                 damping: float = 1e-6, singular_threshold: float = 1e-2):
+        """Wrap an already reduced Pinocchio model.
+
+        damping: lambda^2_max [m^2] of the damped least-squares inverse, reached at an exact
+            singularity; singular_threshold: sigma_min [m/rad] below which damping fades in.
+        """
+        self.model = model
+        self.data = model.createData()
+        if not model.existFrame(tool_frame):
+            raise RobotModelError(f"tool frame {tool_frame!r} is not in the URDF; use one of "
+                                  f"{[f.name for f in model.frames]}")
+        self.tool_frame = tool_frame
+        self.frame_id = model.getFrameId(tool_frame)
+        self._set_task_axes(task_axes)
+        self.damping = float(damping)
+        self.singular_threshold = float(singular_threshold)
+        self._check_serial_revolute()
+        self._eye_m = np.eye(self.m)
+        self._plan = DerivativePlan(self.n, self._rows)
+        self._q_shape = (self.n,)
+
+    # ------------------------------------------------------------------ construction
+    @classmethod
+    def from_urdf(cls, urdf_path: str | os.PathLike | None = None, tool_frame: str = "tcp",
+                  task_axes: Sequence[str] = ("x", "y"), locked: dict[str, float] | None = None,
+                  damping: float = 1e-6, singular_threshold: float = 1e-2) -> "RobotModel":
+        """Load a URDF, lock ``locked`` joints at their angles [rad], keep the others active."""
+        path = Path(urdf_path) if urdf_path is not None else cls.default_urdf_path()
+        if not path.is_file():
+            raise RobotModelError(f"URDF not found: {path}")
+        full = pin.buildModelFromUrdf(str(path))
+        locked = dict(locked or {})
+        q_ref = pin.neutral(full)
+        ids = []
+        for name, angle in locked.items():
+            if not full.existJointName(name):
+                raise RobotModelError(f"cannot lock {name!r}: no such joint; joints are "
+                                      f"{list(full.names)[1:]}")
+            jid = full.getJointId(name)
+            q_ref[full.joints[jid].idx_q] = float(angle)
+            ids.append(jid)
+        model = pin.buildReducedModel(full, ids, q_ref) if ids else full
+        return cls(model, tool_frame, task_axes, damping, singular_threshold)
+
+    @staticmethod
+    def default_urdf_path() -> Path:
+        """share/robot_sim_bridge/urdf/sia10f.urdf of an ament prefix, else the source tree copy."""
+        for prefix in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep):
+            if prefix:
+                candidate = Path(prefix) / "share" / URDF_RELATIVE
+                if candidate.is_file():
+                    return candidate
+        here = Path(__file__).resolve()
+        for parent in here.parents:
+            for candidate in (parent / URDF_RELATIVE, parent / "src" / URDF_RELATIVE):
+                if candidate.is_file():
+                    return candidate
+        raise RobotModelError("sia10f.urdf not found: build the workspace (scripts/setup.sh) or "
+                              "pass urdf_path explicitly")
+
+    def _set_task_axes(self, task_axes: Sequence[str]) -> None:
+        axes = tuple(task_axes)
+        bad = [a for a in axes if a not in AXIS_ROWS]
+        if bad or not axes or len(set(axes)) != len(axes):
+            raise RobotModelError(f"task_axes {axes!r} invalid: use distinct names of {list(AXIS_ROWS)}")
+        rot = [a for a in axes if a in ROTATION_AXES]
+        if rot and tuple(rot) != ROTATION_AXES:
+            raise RobotModelError("rotation task axes must be all of rx, ry, rz (rotation vector)")
+        self.task_axes = axes
+        self._rows = np.array([AXIS_ROWS[a] for a in axes])
+        contiguous = np.array_equal(self._rows, np.arange(self._rows[0], self._rows[0] + len(axes)))
+        self._row_index = slice(int(self._rows[0]), int(self._rows[-1]) + 1) if contiguous else self._rows
+        self._has_rot = bool(rot)
+
+    def _check_serial_revolute(self) -> None:
+        m = self.model
+        for jid in range(1, m.njoints):
+            kind = m.joints[jid].shortname()
+            if m.joints[jid].nq != 1 or m.joints[jid].nv != 1 or not (
+                    kind.startswith("JointModelR") and "Unbounded" not in kind):
+                raise RobotModelError(f"joint {m.names[jid]} is {kind}: only revolute joints are supported")
+            if m.parents[jid] != jid - 1:
+                raise RobotModelError("the active joints must form a single serial chain")
+
+    # ------------------------------------------------------------------ properties
+    @property
+    def active_joints(self) -> list[str]:
+        return list(self.model.names)[1:]
+
+    @property
+    def n(self) -> int:
+        """Number of active joints (DoF)."""
+        return self.model.nv
+
+    @property
+    def m(self) -> int:
+        """Number of task coordinates."""
+        return len(self.task_axes)
+
+    @property
+    def lower(self) -> np.ndarray:
+        """Lower position limits of the active joints [rad]."""
+        return np.array(self.model.lowerPositionLimit, dtype=float)
+
+    @property
+    def upper(self) -> np.ndarray:
+        """Upper position limits of the active joints [rad]."""
+        return np.array(self.model.upperPositionLimit, dtype=float)
+
+    @property
+    def velocity_limit(self) -> np.ndarray:
+        """Velocity limits of the active joints [rad/s]."""
+        return np.array(self.model.velocityLimit, dtype=float)
+
+    # ------------------------------------------------------------------ kinematics
+    def _q(self, q) -> np.ndarray:
+        q = np.asarray(q, dtype=float).reshape(-1)
+        if q.shape[0] != self.n:
+            raise RobotModelError(f"q has {q.shape[0]} entries, the model has {self.n} active joints "
+                                  f"{self.active_joints}")
+        return q
+
+    def pose(self, q) -> tuple[np.ndarray, np.ndarray]:
+        """Tool pose in base_link: (R 3x3, p 3 [m])."""
+        pin.framesForwardKinematics(self.model, self.data, self._q(q))
+        M = self.data.oMf[self.frame_id]
+        return M.rotation.copy(), M.translation.copy()
+
+    def task_coordinates(self, R: np.ndarray, p: np.ndarray) -> np.ndarray:
+        """Task coordinates (m,) of a tool pose (R, p [m])."""
+        if not self._has_rot:
+            return p[self._row_index].copy()
+        return np.concatenate((p, pin.log3(R)))[self._row_index]
+
+    def fk(self, q) -> np.ndarray:
+        """Task coordinates of the tool (m,): x, y, z [m]; rx, ry, rz rotation vector [rad]."""
+        return self.task_coordinates(*self.pose(q))
+
+    def full_jacobian(self, q) -> np.ndarray:
+        """6 x n LOCAL_WORLD_ALIGNED frame Jacobian of the tool (also updates its placement)."""
+        q = np.asarray(q, dtype=float)
+        if q.shape != self._q_shape:
+            q = self._q(q)
+        return pin.computeFrameJacobian(self.model, self.data, q, self.frame_id, _LWA)
+
+    def jacobian(self, q) -> np.ndarray:
+        """Task Jacobian J(q) (m x n), base-aligned, dx = J dq."""
+        return self.full_jacobian(q)[self._row_index]
+
+    def task_jacobian(self, J6: np.ndarray) -> np.ndarray:
+        """The task rows of a 6 x n Jacobian (a view when the rows are contiguous)."""
+        return J6[self._row_index]
+
+    def derivatives(self, J6: np.ndarray) -> JacobianDerivatives:
+        """dJ/dq at the configuration of J6, as a JacobianDerivatives (contractions in O(n))."""
+        return JacobianDerivatives(J6, self._plan)
+
+    def derivatives_from_full(self, J6: np.ndarray) -> np.ndarray:
+        """dJ/dq_k of the task rows from the 6 x n Jacobian, closed form: (n, m, n)."""
+        return derivative_tensor(J6, self._rows)
+
+    def jacobian_derivatives(self, q) -> np.ndarray:
+        """dJ/dq_k, (n, m, n): entry [k] is the m x n matrix dJ/dq_k [m/rad^2 for linear rows]."""
+        return self.derivatives_from_full(self.full_jacobian(q))
+
+    def jacobian_and_derivatives(self, q) -> tuple[np.ndarray, JacobianDerivatives]:
+        """(J (m x n), JacobianDerivatives) from one Pinocchio call."""
+        J6 = self.full_jacobian(q)
+        return J6[self._row_index], JacobianDerivatives(J6, self._plan)
+
+    @property
+    def task_rows(self) -> np.ndarray:
+        """Rows of the 6 x n LOCAL_WORLD_ALIGNED Jacobian that form the task Jacobian."""
+        return self._rows
+
+    def pinv(self, J: np.ndarray) -> np.ndarray:
+        """Damped pseudo-inverse J+ = J^T (J J^T + lambda^2 I)^-1 (n x m), never NaN.
+
+        lambda^2 = 0 while the smallest singular value sigma_min >= singular_threshold (J+ is then the
+        exact Moore-Penrose inverse of eq 7), and lambda^2 = damping * (1 - (sigma_min/threshold)^2)
+        below it (Nakamura & Hanafusa), so ||J+|| stays below 1/(2 lambda) at a singularity. A
+        non-finite J gives J+ = 0 (no motion). LAPACK dsyev/dposv: ~3 us for a 3 x 7 J.
+        """
+        JJt = J @ J.T
+        w, _, info = lapack.dsyev(JJt, compute_v=0)
+        if info != 0 or not math.isfinite(w[0]):
+            return np.zeros((J.shape[1], J.shape[0]))
+        eps2 = self.singular_threshold ** 2
+        if w[0] < eps2:
+            lam2 = self.damping * (1.0 - max(w[0], 0.0) / eps2)
+            JJt = JJt + lam2 * self._eye_m if J.shape[0] == self.m else JJt + lam2 * np.eye(J.shape[0])
+        _, X, info = lapack.dposv(JJt, J)
+        if info != 0:
+            return np.linalg.pinv(J, rcond=1e-12)
+        return X.T
+
+    def nullspace_projector(self, q) -> np.ndarray:
+        """P = I - J+ J (n x n), projects a joint step onto the self-motion of the task."""
+        J = self.jacobian(q)
+        return np.eye(self.n) - self.pinv(J) @ J
+
+    def placement_and_error(self, x_d) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(R, p, x, x_d - x) of the tool placement computed by the LAST kinematics call
+        (full_jacobian / pose), without another forward-kinematics pass."""
+        M = self.data.oMf[self.frame_id]
+        p = M.translation
+        if not self._has_rot:
+            x = p[self._row_index]
+            return None, p, x, np.asarray(x_d, dtype=float) - x
+        R = M.rotation
+        return R, p, self.task_coordinates(R, p), self.task_error_from_pose(R, p, x_d)
+
+    def task_error(self, q, x_d) -> np.ndarray:
+        """x_d - fk(q) (m,); the rotation part (if any) is log3(R_d R^T), R_d = exp3(x_d rotation)."""
+        return self.task_error_from_pose(*self.pose(q), x_d)
+
+    def task_error_from_pose(self, R: np.ndarray, p: np.ndarray, x_d) -> np.ndarray:
+        """task_error for a known tool pose (R, p [m])."""
+        x_d = np.asarray(x_d, dtype=float).reshape(-1)
+        if x_d.shape[0] != self.m:
+            raise RobotModelError(f"x_d has {x_d.shape[0]} entries, task axes are {self.task_axes}")
+        if not self._has_rot:
+            return x_d - p[self._row_index]
+        full_d = np.zeros(6)
+        full_d[self._rows] = x_d
+        err = np.concatenate((full_d[:3] - p, pin.log3(pin.exp3(full_d[3:]) @ R.T)))
+        return err[self._rows]

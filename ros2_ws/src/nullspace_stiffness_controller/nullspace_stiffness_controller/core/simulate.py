@@ -1,0 +1,144 @@
+"""Offline run of P1's algorithm on Table I (the paper's simulation, Sec. 4).
+
+Iteration i = 0 .. iterations: q_0 = q_in, q_i = q_{i-1} + dq_i (eq 14), with dq from
+projector.NullspaceStep (hard-limit scaling, dq_n_max = 0.01 rad, closed-loop primary task).
+
+Interpretation of the paper used here (documented because P1 does not spell it out):
+- hard limit (13) with an unbounded gradient gain: every iteration takes a null-space step of
+  exactly dq_n_max along -P grad u (the gradient of eq 9 is ~1e5 N*m/rad^2, so any sensible gain
+  saturates the limit);
+- "steady state": the first iteration whose null-space step reverses direction
+  (dq_N,i . dq_N,i-1 < 0) -- the fixed-length steps then chatter about the minimum of u along
+  the self-motion -- or whose step has shrunk below 1e-3 dq_n_max; null if neither happens;
+- "halt": the last iteration; "crossing": the first i >= 1 where k_x12 changes sign (or is 0);
+- x_d = x(q_in): the tool stays where it starts (Table I prints x_d rounded to 1 mm);
+- joint position limits are enforced (limits.saturate_step); CASE#1 never reaches them.
+K_x is reported by the chosen stiffness model ("paper" = eq 8, "compliance" = (J K_q^-1 J^T)^-1).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import limits, p1
+from . import stiffness as st
+from .objectives import make_objective
+from .objectives.stiffness_error import StiffnessErrorObjective
+from .projector import NullspaceStep
+
+FORCES = {"exc1": p1.EXC1, "exc2": p1.EXC2}
+
+
+def _phis(K: np.ndarray) -> dict[str, float]:
+    return {k: math.degrees(st.collinearity_angle(F, st.displacement(K, F))) for k, F in FORCES.items()}
+
+
+def _steady_iteration(dq_n: list[np.ndarray], dq_n_max: float) -> int | None:
+    for i in range(1, len(dq_n)):
+        if float(dq_n[i] @ dq_n[i - 1]) < 0.0 or np.linalg.norm(dq_n[i]) < 1e-3 * dq_n_max:
+            return i
+    return None
+
+
+def _crossing_iteration(k12: np.ndarray) -> int | None:
+    for i in range(1, len(k12)):
+        if k12[i] == 0.0 or np.sign(k12[i]) != np.sign(k12[i - 1]):
+            return i
+    return None
+
+
+def _integrate(robot, stepper: NullspaceStep, q_in, x_d, iterations: int, joint_limits: bool):
+    q = np.array(q_in, dtype=float)
+    qs, dq_ns, values = [q.copy()], [], []
+    inf = np.full(robot.n, np.inf)
+    for _ in range(iterations):
+        r = stepper.step(q, x_d)
+        dq_p, dq_n = r.dq_p, r.dq_n
+        if joint_limits:
+            dq_p, dq_n, _, _ = limits.saturate_step(q, dq_p, dq_n, robot.lower, robot.upper, inf, 1.0)
+        values.append(r.value)
+        dq_ns.append(dq_n)
+        q = q + dq_p + dq_n
+        qs.append(q.copy())
+    values.append(stepper.objective.value(q))
+    return qs, dq_ns, values
+
+
+def run_p1(case: int = 1, model: str = "paper", objective: str = "offdiag", iterations: int = 200,
+           primary_gain: float = 1.0, curvature_compensation: bool = True, scaling: str = "hard_limit",
+           gamma: float = math.inf, dq_n_max: float | None = None, joint_limits: bool = True,
+           K_q: np.ndarray | None = None, robot=None) -> dict:
+    """Run P1's algorithm for Table I case 1 or 2; returns the issue's JSON keys (SI) plus "trace"."""
+    if model not in st.STIFFNESS_MODELS:
+        raise ValueError(f"unknown stiffness model {model!r}: use one of {list(st.STIFFNESS_MODELS)}")
+    c = p1.CASES[case]
+    robot = robot or p1.planar_model()
+    K_q = p1.K_Q_P1 if K_q is None else np.asarray(K_q, dtype=float)
+    options = {"stiffness_model": model} if objective == "stiffness_error" else {}
+    obj = make_objective(objective, robot, c.K_xd, K_q, **options)
+    dq_max = c.dq_n_max if dq_n_max is None else dq_n_max
+    stepper = NullspaceStep(robot, obj, scaling=scaling, dq_n_max=dq_max, gamma=gamma,
+                            primary_gain=primary_gain, curvature_compensation=curvature_compensation)
+    x_d = robot.fk(c.q_in)
+    qs, dq_ns, values = _integrate(robot, stepper, c.q_in, x_d, iterations, joint_limits)
+
+    Ks = [st.tool_stiffness(model, robot.jacobian(q), K_q) for q in qs]
+    k12 = np.array([K[0, 1] for K in Ks])
+    drift = max(float(np.linalg.norm(robot.fk(q) - x_d)) for q in qs)
+    crossing = _crossing_iteration(k12)
+    steady = _steady_iteration(dq_ns, dq_max)
+    metric = StiffnessErrorObjective(robot, c.K_xd, K_q, stiffness_model=model)
+    return {
+        "case": case, "model": model, "objective": objective,
+        "K_x_in": Ks[0].tolist(), "K_x_halt": Ks[-1].tolist(),
+        "q_in": qs[0].tolist(), "q_halt": qs[-1].tolist(),
+        "offdiag_zero_crossing_iteration": crossing,
+        "K_x_at_crossing": None if crossing is None else Ks[crossing].tolist(),
+        "steady_iteration": steady,
+        "phi_deg": {"in": _phis(Ks[0]), "crossing": None if crossing is None else _phis(Ks[crossing]),
+                    "halt": _phis(Ks[-1])},
+        "max_tcp_drift_m": drift,
+        "objective_per_iteration": [float(v) for v in values],
+        "trace": {
+            "q": np.array(qs), "K_x": np.array(Ks), "x_d": x_d, "K_xd": c.K_xd,
+            "worst_phi_deg": {"in": math.degrees(st.worst_collinearity_angle(Ks[0])),
+                              "halt": math.degrees(st.worst_collinearity_angle(Ks[-1]))},
+            "distance_to_K_xd": {
+                "in": metric.distance(Ks[0]), "halt": metric.distance(Ks[-1])},
+            "relative_frobenius_to_K_xd": {
+                "in": float(np.linalg.norm(Ks[0] - c.K_xd) / np.linalg.norm(c.K_xd)),
+                "halt": float(np.linalg.norm(Ks[-1] - c.K_xd) / np.linalg.norm(c.K_xd))},
+        },
+    }
+
+
+JSON_KEYS = ("case", "model", "objective", "K_x_in", "K_x_halt", "q_in", "q_halt",
+             "offdiag_zero_crossing_iteration", "K_x_at_crossing", "steady_iteration", "phi_deg",
+             "max_tcp_drift_m", "objective_per_iteration")
+
+
+def to_json(result: dict) -> dict:
+    """The issue's JSON keys only (SI values)."""
+    return {k: result[k] for k in JSON_KEYS}
+
+
+def paper_errors(result: dict) -> dict:
+    """Differences from P1's CASE#1 figures: matrices as the largest entry-wise difference relative
+    to the paper matrix's largest entry; angles in degrees; iterations as counts."""
+    P = p1.PAPER_CASE1
+
+    def rel(K, ref):
+        return float(np.abs(np.asarray(K) - ref).max() / np.abs(ref).max())
+
+    out = {"K_x_in": rel(result["K_x_in"], P["K_x_in"]),
+           "K_x_halt": rel(result["K_x_halt"], P["K_x_steady"])}
+    if result["K_x_at_crossing"] is not None:
+        out["K_x_at_crossing"] = rel(result["K_x_at_crossing"], P["K_x_crossing"])
+        out["crossing_iteration"] = result["offdiag_zero_crossing_iteration"] - P["crossing_iteration"]
+    if result["steady_iteration"] is not None:
+        out["steady_iteration"] = result["steady_iteration"] - P["steady_iteration"]
+    for where, ref in (("in", "in"), ("halt", "steady")):
+        for exc in FORCES:
+            out[f"phi_{where}_{exc}_deg"] = result["phi_deg"][where][exc] - P["phi_deg"][ref][exc]
+    return out

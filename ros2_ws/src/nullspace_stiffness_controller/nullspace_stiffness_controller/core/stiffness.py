@@ -1,0 +1,134 @@
+"""Stiffness maps between joint and tool space, ellipses and the force/displacement angle.
+
+Notation (SI): J task Jacobian (m x n) [m/rad], K_q joint stiffness (n x n) [N*m/rad],
+K_x tool stiffness (m x m) [N/m], C_x = K_x^-1 [m/N]; F = K_x dx (P1 eq 1).
+
+Two tool-stiffness models, named and kept apart on purpose:
+
+- ``paper``      P1 eq (8):  K_x = J+^T K_q J+ , J+ = J^T (J J^T)^-1 (eq 7).  It is what P1 plots.
+- ``compliance`` the physical one for an arm whose only compliance is in its joints
+                 (P3 eq 7, P4 eq 10): C_x = J K_q^-1 J^T,  K_x = C_x^-1.
+
+They agree only when K_q is the congruence K_q = J^T K_x J restricted to the row space of J; for a
+redundant arm with a diagonal K_q they differ (the compliance model adds the joints' self-motion
+softness in series, so it is never stiffer than the paper's model in any direction).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+
+def joint_stiffness_required(J: np.ndarray, K_xd: np.ndarray) -> np.ndarray:
+    """P1 eq (3): K_q = J^T K_xd J (n x n) [N*m/rad], the joint stiffness that would give K_xd."""
+    return J.T @ K_xd @ J
+
+
+def exact_pinv(J: np.ndarray) -> np.ndarray:
+    """P1 eq (7): J+ = J^T (J J^T)^-1 (n x m), J of full row rank."""
+    return np.linalg.solve(J @ J.T, J).T
+
+
+def paper_stiffness(J: np.ndarray, K_q: np.ndarray, J_pinv: np.ndarray | None = None) -> np.ndarray:
+    """P1 eq (8): K_x = J+^T K_q J+ (m x m) [N/m]."""
+    Jp = exact_pinv(J) if J_pinv is None else J_pinv
+    return Jp.T @ K_q @ Jp
+
+
+def compliance(J: np.ndarray, K_q: np.ndarray) -> np.ndarray:
+    """Tool compliance of joint springs: C_x = J K_q^-1 J^T (m x m) [m/N]."""
+    return J @ np.linalg.solve(K_q, J.T)
+
+
+def compliance_stiffness(J: np.ndarray, K_q: np.ndarray) -> np.ndarray:
+    """Physical tool stiffness of joint springs: K_x = (J K_q^-1 J^T)^-1 (m x m) [N/m]."""
+    return np.linalg.inv(compliance(J, K_q))
+
+
+STIFFNESS_MODELS = {"paper": paper_stiffness, "compliance": compliance_stiffness}
+
+
+def tool_stiffness(model: str, J: np.ndarray, K_q: np.ndarray) -> np.ndarray:
+    """K_x [N/m] by the named model ("paper" or "compliance")."""
+    try:
+        return STIFFNESS_MODELS[model](J, K_q)
+    except KeyError:
+        raise ValueError(f"unknown stiffness model {model!r}: use one of {list(STIFFNESS_MODELS)}") from None
+
+
+def ellipse(K: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
+    """Stiffness ellipse (P1 eqs 16-18) of a symmetric K.
+
+    Returns (eigenvalues ascending [N/m], eigenvectors as columns, theta [rad]) where theta is the
+    angle from +x of the major (stiffest) axis, wrapped to (-pi/2, pi/2] (an axis has no sign).
+    """
+    Ks = 0.5 * (K + K.T)
+    vals, vecs = np.linalg.eigh(Ks)
+    major = vecs[:, -1]
+    theta = float(np.arctan2(major[1], major[0]))
+    if theta <= -np.pi / 2:
+        theta += np.pi
+    elif theta > np.pi / 2:
+        theta -= np.pi
+    return vals, vecs, theta
+
+
+def displacement(K_x: np.ndarray, F) -> np.ndarray:
+    """Tool displacement under a static force: dx = K_x^-1 F [m] (eq 1)."""
+    return np.linalg.solve(K_x, np.asarray(F, dtype=float))
+
+
+def collinearity_angle(F, dx) -> float:
+    """P1 eq (5): angle between a force F and its displacement dx [rad].
+
+    In 2-D it is signed, phi = atan2(F x dx, F . dx) in (-pi, pi] (positive when dx is rotated
+    counter-clockwise from F); in 3-D it is the unsigned arccos of eq (5).
+    """
+    F = np.asarray(F, dtype=float)
+    dx = np.asarray(dx, dtype=float)
+    dot = float(F @ dx)
+    if F.shape[0] == 2:
+        return float(np.arctan2(F[0] * dx[1] - F[1] * dx[0], dot))
+    denom = float(np.linalg.norm(F) * np.linalg.norm(dx))
+    if denom == 0.0:
+        return 0.0
+    return float(np.arccos(np.clip(dot / denom, -1.0, 1.0)))
+
+
+def worst_collinearity_angle(K_x: np.ndarray, samples: int = 3600) -> float:
+    """max over force directions of |phi| [rad] for a 2-D K_x (0 for an isotropic K_x).
+
+    Closed form would need the eigenvalues only (max |phi| = arctan((k2-k1)/(2 sqrt(k1 k2))));
+    that is what is returned, checked against sampling in the tests.
+    """
+    vals = np.linalg.eigvalsh(0.5 * (K_x + K_x.T))
+    if vals.shape[0] != 2:
+        raise ValueError("worst_collinearity_angle is defined for 2-D stiffness matrices")
+    k1, k2 = vals
+    if k1 <= 0:
+        return float(np.pi / 2)
+    return float(np.arctan((k2 - k1) / (2.0 * np.sqrt(k1 * k2))))
+
+
+def stiffness_derivatives(model: str, J: np.ndarray, dJ: np.ndarray, K_q: np.ndarray
+                          ) -> tuple[np.ndarray, np.ndarray]:
+    """K_x [N/m] and dK_x/dq_k (n, m, m) [N/m/rad] from J and dJ/dq (n, m, n), exact.
+
+    compliance: dC_k = dJ_k W J^T + J W dJ_k^T (W = K_q^-1),  dK_k = -K_x dC_k K_x.
+    paper:      dJ+_k = -J+ dJ_k J+ + (I - J+ J) dJ_k^T (J J^T)^-1,
+                dK_k = dJ+_k^T K_q J+ + J+^T K_q dJ+_k.
+    """
+    if model == "compliance":
+        WJt = np.linalg.solve(K_q, J.T)                       # n x m
+        K = np.linalg.inv(J @ WJt)
+        A = np.einsum("kab,bc->kac", dJ, WJt)                 # dJ_k W J^T
+        dC = A + A.transpose(0, 2, 1)
+        return K, -np.einsum("ab,kbc,cd->kad", K, dC, K)
+    if model == "paper":
+        JJt_inv = np.linalg.inv(J @ J.T)
+        Jp = J.T @ JJt_inv                                    # n x m
+        N = np.eye(J.shape[1]) - Jp @ J
+        dJp = (-np.einsum("ab,kbc,cd->kad", Jp, dJ, Jp)
+               + np.einsum("ab,kcb,cd->kad", N, dJ, JJt_inv))  # (n_k, n, m)
+        B = np.einsum("kba,bc,cd->kad", dJp, K_q, Jp)         # dJ+_k^T K_q J+
+        return Jp.T @ K_q @ Jp, B + B.transpose(0, 2, 1)
+    raise ValueError(f"unknown stiffness model {model!r}: use one of {list(STIFFNESS_MODELS)}")

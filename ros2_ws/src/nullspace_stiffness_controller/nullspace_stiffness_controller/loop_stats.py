@@ -1,0 +1,107 @@
+"""Timing statistics of a periodic loop (no rclpy): rate, period and compute-time percentiles.
+
+Two views of the same samples:
+- a sliding window of the last ``window`` cycles (the loop rate "over the last second" published
+  in ControllerState and /diagnostics);
+- cumulative histograms since start (1 us bins up to ``max_time``), from which the benchmark reads
+  run-long percentiles p50/p99 and the maximum without keeping every sample.
+All times are in seconds.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class TimingSummary:
+    count: int
+    rate: float  # Hz, cycles / elapsed time between first and last cycle start
+    period_p50: float
+    period_p99: float
+    period_max: float
+    compute_p50: float
+    compute_p99: float
+    compute_max: float
+
+    def line(self, label: str = "") -> str:
+        us = 1e6
+        return (f"{label}cycles {self.count}, rate {self.rate:.2f} Hz, period p50/p99/max "
+                f"{self.period_p50 * us:.0f}/{self.period_p99 * us:.0f}/{self.period_max * us:.0f} us, "
+                f"compute p50/p99/max {self.compute_p50 * us:.1f}/{self.compute_p99 * us:.1f}/"
+                f"{self.compute_max * us:.1f} us")
+
+
+class _Histogram:
+    def __init__(self, max_time: float, resolution: float):
+        self.resolution = resolution
+        self.counts = np.zeros(int(max_time / resolution) + 1, dtype=np.int64)
+        self.maximum = 0.0
+        self.n = 0
+
+    def add(self, value: float) -> None:
+        i = min(int(value / self.resolution), self.counts.size - 1)
+        self.counts[max(i, 0)] += 1
+        self.maximum = max(self.maximum, value)
+        self.n += 1
+
+    def quantile(self, q: float) -> float:
+        if self.n == 0:
+            return float("nan")
+        idx = int(np.searchsorted(np.cumsum(self.counts), q * self.n, side="left"))
+        return min((idx + 0.5) * self.resolution, self.maximum)
+
+
+class LoopStats:
+    """Records (cycle start time, compute time) pairs."""
+
+    def __init__(self, window: int = 1000, max_time: float = 0.05, resolution: float = 1e-6):
+        self._config = (window, max_time, resolution)
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget every sample (e.g. when control starts, so start-up is not in the figures)."""
+        window, max_time, resolution = self._config
+        self._starts = np.full(window, np.nan)
+        self._computes = np.full(window, np.nan)
+        self._i = 0
+        self._period = _Histogram(max_time, resolution)
+        self._compute = _Histogram(max_time, resolution)
+        self._first: float | None = None
+        self._last: float | None = None
+        self.count = 0
+
+    def record(self, start: float, compute: float) -> None:
+        if self._last is not None:
+            self._period.add(start - self._last)
+        else:
+            self._first = start
+        self._last = start
+        self._compute.add(compute)
+        k = self._i % self._starts.size
+        self._starts[k] = start
+        self._computes[k] = compute
+        self._i += 1
+        self.count += 1
+
+    def window_rate(self) -> float:
+        """Cycles per second over the sliding window (Hz; nan with fewer than 2 cycles)."""
+        n = min(self._i, self._starts.size)
+        if n < 2:
+            return float("nan")
+        starts = self._starts[:n]
+        span = float(np.max(starts) - np.min(starts))
+        return (n - 1) / span if span > 0 else float("nan")
+
+    def window_compute(self, q: float = 0.99) -> float:
+        n = min(self._i, self._computes.size)
+        return float(np.quantile(self._computes[:n], q)) if n else float("nan")
+
+    def summary(self) -> TimingSummary:
+        """Cumulative figures since the first recorded cycle."""
+        span = (self._last - self._first) if self._first is not None else 0.0
+        rate = (self.count - 1) / span if span > 0 else float("nan")
+        p, c = self._period, self._compute
+        return TimingSummary(self.count, rate, p.quantile(0.5), p.quantile(0.99), p.maximum,
+                             c.quantile(0.5), c.quantile(0.99), c.maximum)

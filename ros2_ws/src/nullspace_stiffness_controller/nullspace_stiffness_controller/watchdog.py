@@ -1,0 +1,81 @@
+"""Joint-state watchdog (no rclpy): is the measured state fresh and complete enough to advance?
+
+The controller integrates its own command q_cmd; measured joint states are only needed to start,
+to monitor and to make sure the robot is still there. The command is held (not advanced) while
+- no joint_states has been received yet, or
+- the last one is older than ``max_age`` (s, default 0.05), or
+- the last one lacks an active joint or has a non-finite position for one.
+The age is ``now - stamp`` on the node's clock (wall or /clock sim time, the same clock the bridge
+stamps with); a zero stamp falls back to the receipt time.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+
+DEFAULT_MAX_AGE = 0.05  # s
+
+
+@dataclass(frozen=True)
+class WatchdogStatus:
+    ok: bool
+    reason: str = ""
+
+
+class JointStateWatchdog:
+    """Keeps the latest measured positions of ``joints`` (all URDF joints the node needs)."""
+
+    def __init__(self, active_joints: Sequence[str], max_age: float = DEFAULT_MAX_AGE):
+        self.active_joints = list(active_joints)
+        self.max_age = float(max_age)
+        self.positions: dict[str, float] = {}  # latest finite position of every joint seen (rad)
+        self.stamp: float | None = None  # time of the last complete message (s)
+        self.invalid_reason = ""  # why the last message was refused ('' if it was complete)
+        self.count = 0
+
+    def update(self, names: Sequence[str], positions: Sequence[float], stamp: float,
+               receipt: float) -> str:
+        """Record a joint_states message; returns '' if complete, else the reason it is not."""
+        self.count += 1
+        if len(positions) != len(names):
+            self.invalid_reason = (f"joint_states has {len(names)} names but "
+                                   f"{len(positions)} positions")
+            return self.invalid_reason
+        seen = {n: float(p) for n, p in zip(names, positions)}
+        missing = [j for j in self.active_joints if j not in seen]
+        bad = [j for j in self.active_joints if j in seen and not math.isfinite(seen[j])]
+        if missing or bad:
+            parts = []
+            if missing:
+                parts.append(f"missing active joint(s) {missing}")
+            if bad:
+                parts.append(f"non-finite position for {bad}")
+            self.invalid_reason = "joint_states " + " and ".join(parts)
+            return self.invalid_reason
+        self.positions.update({n: p for n, p in seen.items() if math.isfinite(p)})
+        self.stamp = stamp if stamp > 0.0 else receipt
+        self.invalid_reason = ""
+        return ""
+
+    def active_positions(self) -> np.ndarray:
+        """Latest measured positions of the active joints (rad), in their order."""
+        return np.array([self.positions[j] for j in self.active_joints], dtype=float)
+
+    def age(self, now: float) -> float:
+        """Seconds since the last complete joint_states (inf if none); clock skew counts as 0."""
+        return math.inf if self.stamp is None else max(0.0, now - self.stamp)
+
+    def check(self, now: float) -> WatchdogStatus:
+        """May the controller advance at time ``now`` (s)?"""
+        if self.invalid_reason:
+            return WatchdogStatus(False, self.invalid_reason)
+        if self.stamp is None:
+            return WatchdogStatus(False, "no joint_states received yet")
+        age = self.age(now)
+        if age > self.max_age:
+            return WatchdogStatus(False, f"joint_states stale: last one {age * 1e3:.1f} ms old "
+                                         f"> {self.max_age * 1e3:.1f} ms")
+        return WatchdogStatus(True)

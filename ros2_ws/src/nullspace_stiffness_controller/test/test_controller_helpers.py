@@ -1,0 +1,93 @@
+"""Watchdog, loop timing statistics, the deadline loop and the parameter rules (no ROS)."""
+import math
+import time
+
+import numpy as np
+import pytest
+
+from nullspace_stiffness_controller.control_loop import DeadlineLoop
+from nullspace_stiffness_controller.controller_params import (
+    SPECS, check_joint_stiffness, check_value)
+from nullspace_stiffness_controller.loop_stats import LoopStats
+from nullspace_stiffness_controller.watchdog import JointStateWatchdog
+
+ACTIVE = ["joint_s", "joint_u", "joint_b"]
+ALL = ["joint_s", "joint_l", "joint_e", "joint_u", "joint_r", "joint_b", "joint_t"]
+
+
+def test_watchdog_fresh_stale_missing():
+    w = JointStateWatchdog(ACTIVE, max_age=0.05)
+    assert not w.check(0.0).ok and "no joint_states" in w.check(0.0).reason
+    assert w.update(ALL, [0.1 * i for i in range(7)], stamp=1.0, receipt=1.0) == ""
+    assert w.check(1.049).ok
+    st = w.check(1.051)
+    assert not st.ok and "stale" in st.reason and "51.0 ms" in st.reason
+    np.testing.assert_allclose(w.active_positions(), [0.0, 0.3, 0.5])
+    reason = w.update([n for n in ALL if n != "joint_u"], [0.0] * 6, stamp=1.06, receipt=1.06)
+    assert "missing active joint(s) ['joint_u']" in reason
+    assert not w.check(1.06).ok
+    reason = w.update(ALL, [0.0, 0, 0, math.nan, 0, 0, 0], stamp=1.07, receipt=1.07)
+    assert "non-finite" in reason and not w.check(1.07).ok
+    assert w.update(ALL, [0.0] * 7, stamp=0.0, receipt=1.08) == ""   # zero stamp: receipt time
+    assert w.check(1.1).ok
+
+
+def test_loop_stats_percentiles():
+    s = LoopStats(window=100)
+    t = 0.0
+    for i in range(1001):
+        s.record(t, 50e-6 if i % 100 else 150e-6)
+        t += 1e-3 if i % 50 else 3e-3
+    summ = s.summary()
+    assert summ.count == 1001
+    assert summ.period_p50 == pytest.approx(1e-3, abs=1e-6)
+    assert summ.period_max == pytest.approx(3e-3, abs=1e-9)
+    assert summ.compute_p50 == pytest.approx(50e-6, abs=1e-6)
+    assert summ.compute_max == pytest.approx(150e-6)
+    assert summ.rate == pytest.approx(1000 / t_span(s), rel=1e-9)
+    assert s.window_rate() == pytest.approx(1000.0, rel=0.05)
+
+
+def t_span(s):
+    return s._last - s._first
+
+
+def test_deadline_loop_keeps_mean_rate():
+    calls = []
+    loop = DeadlineLoop(2e-3, lambda t: calls.append(t))
+    loop.start()
+    time.sleep(0.5)
+    loop.stop()
+    assert not loop.running
+    span = calls[-1] - calls[0]
+    rate = (len(calls) - 1) / span
+    # absolute deadlines: the mean rate only depends on the schedule (shared CI machine: 5%)
+    assert rate == pytest.approx(500.0, rel=0.05)
+
+
+def test_deadline_loop_survives_exceptions():
+    errors = []
+
+    def bad(t):
+        raise RuntimeError("boom")
+
+    loop = DeadlineLoop(1e-3, bad, on_error=errors.append)
+    loop.start()
+    time.sleep(0.05)
+    assert loop.running
+    loop.stop()
+    assert len(errors) > 5 and str(errors[0]) == "boom"
+
+
+def test_param_rules():
+    names = [s.name for s in SPECS]
+    assert len(names) == len(set(names))
+    assert check_value("max_nullspace_speed", 0.05) == ""
+    assert "outside" in check_value("max_nullspace_speed", -1.0)
+    assert "not in" in check_value("objective", "magic")
+    assert "not in" in check_value("task_axes", ["x", "w"])
+    assert "repeated" in check_value("task_axes", ["x", "x"])
+    assert "not a finite" in check_value("gamma", float("nan"))
+    assert check_joint_stiffness([4.92e4, 1.84e4, 5.5e3], 3) == ""
+    assert "expected 3" in check_joint_stiffness([4.92e4, 1.84e4], 3)
+    assert "outside" in check_joint_stiffness([4.92e4, -1.0, 5.5e3], 3)

@@ -1,0 +1,189 @@
+"""Bad input, the watchdog and the enable service, in real-time (wall-clock loop) mode.
+
+A scripted joint_states source replaces the bridge so that the test can make the state stale or
+incomplete on demand (std_msgs/String on ``fake_mode``: run | pause | drop_u). It publishes CASE#1's
+q_in at 500 Hz, stamped with its wall clock: the controller's command loop runs on its own thread
+at 1 kHz regardless.
+"""
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+import pytest
+from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import JointState
+from std_msgs.msg import String
+from std_srvs.srv import SetBool
+from stiffness_msgs.msg import ControllerState, StiffnessMatrix
+
+from nullspace_stiffness_controller.process_graph import ProcessGraph
+
+pytestmark = pytest.mark.ros
+S = ControllerState
+
+FAKE_JOINT_STATES = r"""
+import math, rclpy
+from rclpy.node import Node
+from rclpy.qos import qos_profile_sensor_data
+from sensor_msgs.msg import JointState
+from std_msgs.msg import String
+rclpy.init()
+node = Node("fake_joint_states")
+pub = node.create_publisher(JointState, "joint_states", qos_profile_sensor_data)
+names = ["joint_s", "joint_l", "joint_e", "joint_u", "joint_r", "joint_b", "joint_t"]
+q = [0.6, math.pi / 2, -math.pi / 2, -1.7, 0.0, 1.2, 0.0]
+mode = {"m": "run"}
+node.create_subscription(String, "fake_mode", lambda msg: mode.update(m=msg.data), 10)
+def tick():
+    if mode["m"] == "pause":
+        return
+    msg = JointState()
+    msg.header.stamp = node.get_clock().now().to_msg()
+    keep = [i for i, n in enumerate(names) if not (mode["m"] == "drop_u" and n == "joint_u")]
+    msg.name = [names[i] for i in keep]
+    msg.position = [q[i] for i in keep]
+    pub.publish(msg)
+node.create_timer(0.002, tick)
+print("fake joint_states ready", flush=True)
+rclpy.spin(node)
+"""
+
+BAD = [  # (desired_stiffness value, fragment of the reason)
+    ([float("nan"), 1e5], "non-finite"),
+    ([1e5, 1e5, 1e5], "has 3 values; expected 4"),
+    ([1e5, 2e4, 1e4, 1e5], "not symmetric"),
+    ([1e5, -1e5], "not positive definite"),
+    ([1e12, 1e5], "exceeds the limit"),
+]
+
+
+def share(pkg: str) -> str:
+    from ament_index_python.packages import get_package_share_directory
+    return get_package_share_directory(pkg)
+
+
+@pytest.fixture(scope="module")
+def wall(probe_class):
+    with ProcessGraph() as g:
+        g.start_python("fake_joint_states", FAKE_JOINT_STATES, ready="fake joint_states ready")
+        ctl = g.start_node(
+            "nullspace_stiffness_controller", "nullspace_controller",
+            params_file=f"{share('nullspace_stiffness_controller')}/config/sia10f_planar.yaml",
+            params={"max_nullspace_speed": 0.1, "nullspace_ramp_time": 0.0},
+            ready="nullspace_controller ready", timeout=60)
+        ctl.wait_for("started at", 60)
+        probe = probe_class(g.domain_id)
+        probe.subscribe("joint_commands", JointState, QoSProfile(
+            depth=500, reliability=ReliabilityPolicy.BEST_EFFORT), keep=20000)
+        probe.subscribe("controller_state", ControllerState, keep=2000)
+        probe.subscribe("/diagnostics", DiagnosticArray, keep=100)
+        mode_pub = probe.publisher("fake_mode", String)
+        probe.wait_for(lambda: mode_pub.get_subscription_count() > 0, 10, "fake_mode subscriber")
+        probe.wait_for(lambda: probe.latest("controller_state"), 20, "controller_state")
+        try:
+            yield g, probe, ctl, mode_pub
+        finally:
+            probe.close()
+
+
+def commands_during(probe, seconds: float) -> list[JointState]:
+    """joint_commands received during the next ``seconds`` of wall time."""
+    t0 = time.monotonic()
+    time.sleep(seconds)
+    with probe.lock:
+        return [m for t, m in probe.messages["joint_commands"] if t >= t0]
+
+
+def assert_flowing(probe, cmds: list[JointState]) -> None:
+    """The loop never stopped: the node reports its own command rate near 1 kHz (loose bound: a
+    shared 2-core machine), and the commands this (slower, lossy best-effort) Python subscriber
+    did get cover the window without a gap > 50 ms."""
+    assert len(cmds) > 10
+    stamps = np.array([c.header.stamp.sec + 1e-9 * c.header.stamp.nanosec for c in cmds])
+    assert np.max(np.diff(stamps)) < 0.05
+    assert probe.latest("controller_state").loop_rate > 500.0
+
+
+def wait_status(probe, status: int, fragment: str = "", timeout: float = 10.0) -> S:
+    return probe.wait_for(lambda: (lambda s: s if s and s.status == status and
+                                   fragment in s.status_reason else None)(
+        probe.latest("controller_state")), timeout, f"status {status} {fragment!r}")
+
+
+def test_bad_stiffness_rejected_with_reason_while_commands_flow(wall):
+    g, probe, ctl, _ = wall
+    good = [2e5, 1e5]
+    for value, fragment in BAD:
+        res = probe.set_parameters("nullspace_controller", desired_stiffness=value)
+        assert not res[0].successful and fragment in res[0].reason, res[0].reason
+        st = wait_status(probe, S.STATUS_REJECTED, fragment)
+        assert list(st.stiffness_target.data) == [1e5, 0.0, 0.0, 1e5]   # last good K_xd kept
+        cmds = commands_during(probe, 0.3)
+        assert_flowing(probe, cmds)
+        assert all(np.all(np.isfinite(c.position)) for c in cmds)
+        assert f"rejected: desired_stiffness: desired stiffness" in ctl.log()
+    diag = probe.wait_for(lambda: (lambda d: d if d and any(
+        kv.key == "last_rejection" and BAD[-1][1] in kv.value for kv in d.status[0].values)
+        else None)(probe.latest("/diagnostics")), 5, "diagnostics with the rejection")
+    assert diag.status[0].level == bytes([1])
+    # the topic goes through the same validation
+    pub = probe.publisher("desired_stiffness", StiffnessMatrix)
+    probe.wait_for(lambda: pub.get_subscription_count() > 0, 10, "desired_stiffness subscriber")
+    pub.publish(StiffnessMatrix(axes=["x", "y"], data=[1e5, -5.0]))
+    wait_status(probe, S.STATUS_REJECTED, "desired_stiffness topic: desired_stiffness: desired "
+                "stiffness is not positive definite")
+    pub.publish(StiffnessMatrix(axes=["x", "z"], data=[1e5, 1e5]))
+    wait_status(probe, S.STATUS_REJECTED, "axes ['x', 'z'] do not match the task axes")
+    # other parameters: range and choice checks, read-only ones
+    for kwargs, fragment in (({"max_nullspace_speed": -1.0}, ""), ({"objective": "magic"}, "not in"),
+                             ({"joint_stiffness_model": [1.0, 2.0]}, "expected 3"),
+                             ({"rate": 500.0}, "read-only")):
+        res = probe.set_parameters("nullspace_controller", **kwargs)
+        assert not res[0].successful and fragment in res[0].reason, (kwargs, res[0].reason)
+    # a good K_xd is accepted and clears the rejection
+    res = probe.set_parameters("nullspace_controller", desired_stiffness=good)
+    assert res[0].successful
+    st = probe.wait_for(lambda: (lambda s: s if s and s.status != S.STATUS_REJECTED and
+                                 list(s.stiffness_target.data) == [2e5, 0, 0, 1e5] else None)(
+        probe.latest("controller_state")), 10, "accepted K_xd")
+    assert st.status in (S.STATUS_OK, S.STATUS_LIMIT)
+
+
+def test_watchdog_holds_and_resumes(wall):
+    g, probe, ctl, mode = wall
+    wait_status(probe, S.STATUS_OK)
+    moving = commands_during(probe, 0.2)
+    assert np.linalg.norm(np.subtract(moving[-1].position, moving[0].position)) > 1e-3
+    for fake, fragment in (("pause", "stale"), ("drop_u", "missing active joint(s) ['joint_u']")):
+        mode.publish(String(data=fake))
+        wait_status(probe, S.STATUS_STALE, fragment)
+        held = commands_during(probe, 0.3)
+        assert_flowing(probe, held)                        # still commanding (holding)
+        q = np.array([c.position for c in held])
+        assert np.abs(q - q[0]).max() == 0.0               # q_cmd held exactly
+        assert all(not any(c.velocity) for c in held)
+        mode.publish(String(data="run"))
+        wait_status(probe, S.STATUS_OK)
+        resumed = commands_during(probe, 0.2)
+        assert np.linalg.norm(np.subtract(resumed[-1].position, resumed[0].position)) > 1e-3
+
+
+def test_enable_service_switches_nullspace_motion(wall):
+    g, probe, ctl, _ = wall
+    wait_status(probe, S.STATUS_OK)
+    res = probe.call(SetBool, "/enable", SetBool.Request(data=False))
+    assert res.success
+    wait_status(probe, S.STATUS_DISABLED)
+    held = commands_during(probe, 0.2)
+    q = np.array([c.position for c in held])
+    assert np.abs(q - q[0]).max() < 1e-9                   # primary task only: tool already at x_d
+    res = probe.call(SetBool, "/enable", SetBool.Request(data=True))
+    wait_status(probe, S.STATUS_OK)
+    moving = commands_during(probe, 0.2)
+    assert np.linalg.norm(np.subtract(moving[-1].position, moving[0].position)) > 1e-3
+    st = probe.latest("controller_state")
+    assert st.joint_names == ["joint_s", "joint_u", "joint_b"]
+    assert math.isfinite(st.objective_value) and st.loop_rate > 0

@@ -1,0 +1,122 @@
+"""CommandIntegrator and ControllerRuntime without ROS processes: the design point, the ramp, the
+hold, joint limits, K_xd blending and finiteness near a singularity."""
+import logging
+import math
+
+import numpy as np
+import pytest
+
+from nullspace_stiffness_controller.command_integrator import CommandIntegrator, ControlSettings
+from nullspace_stiffness_controller.controller_params import SPECS
+from nullspace_stiffness_controller.controller_runtime import ControllerRuntime
+from nullspace_stiffness_controller.core import p1
+from nullspace_stiffness_controller.core.stiffness import paper_stiffness
+from nullspace_stiffness_controller.stiffness_input import parse_stiffness
+
+JOINTS = ["joint_s", "joint_l", "joint_e", "joint_u", "joint_r", "joint_b", "joint_t"]
+
+
+@pytest.fixture(scope="module")
+def model():
+    return p1.planar_model()
+
+
+def make(model, **kw) -> CommandIntegrator:
+    s = ControlSettings(K_q=p1.K_Q_P1, K_xd=p1.K_XD_P1, **kw)
+    ci = CommandIntegrator(model, s)
+    ci.start(p1.CASES[1].q_in)
+    return ci
+
+
+def test_pure_nullspace_motion_at_speed_limit(model):
+    ci = make(model, max_nullspace_speed=0.5, nullspace_ramp_time=0.0, gamma=1e9)
+    x_d = ci.x_d.copy()
+    for _ in range(1000):                         # 1 s at 1 kHz
+        r = ci.cycle(1e-3)
+        assert np.linalg.norm(r.dq_n) == pytest.approx(0.5e-3, rel=1e-9)
+    assert np.linalg.norm(model.fk(ci.q_cmd) - x_d) < 1e-9     # tool held (model)
+    assert np.linalg.norm(ci.q_cmd - p1.CASES[1].q_in) > 0.4    # joints moved ~0.5 rad of path
+    np.testing.assert_allclose(r.velocity, (r.dq_p + r.dq_n) / 1e-3)
+
+
+def test_command_never_rebased_on_measurement(model):
+    """The runtime feeds measured joint_states to the watchdog only: deflected measurements
+    (as under an external force) leave the q_cmd sequence exactly as without them."""
+    values = {s.name: s.default for s in SPECS}
+    values.update(max_nullspace_speed=0.5)
+    log = logging.getLogger("test")
+    runs = []
+    for deflection in (0.0, 3e-3):
+        rt = ControllerRuntime(values, log)
+        q_all = dict(p1.planar_to_joints(p1.CASES[1].q_in))
+        rt.on_joint_states(JOINTS, [q_all[j] for j in JOINTS], 1.0, 1.0)
+        qs = []
+        for k in range(300):
+            t = 1.0 + k * 1e-3
+            meas = dict(q_all)
+            for j in ("joint_s", "joint_u", "joint_b"):
+                meas[j] += deflection * math.sin(7 * t)
+            rt.on_joint_states(JOINTS, [meas[j] for j in JOINTS], t, t)
+            qs.append(rt.cycle(t, 1e-3).q_cmd)
+        runs.append(np.array(qs))
+    np.testing.assert_array_equal(runs[0], runs[1])
+    assert np.linalg.norm(runs[0][-1] - runs[0][0]) > 0.05
+
+
+def test_ramp_and_hold(model):
+    ci = make(model, max_nullspace_speed=0.1, nullspace_ramp_time=0.1)
+    norms = [np.linalg.norm(ci.cycle(1e-3).dq_n) for _ in range(150)]
+    assert norms[0] == pytest.approx(0.01 * 1e-4, rel=1e-6)     # 1/100 of the full step
+    assert norms[49] == pytest.approx(0.5 * 1e-4, rel=1e-6)
+    assert norms[120] == pytest.approx(1e-4, rel=1e-9)
+    q = ci.q_cmd.copy()
+    held = ci.cycle(1e-3, advance=False)
+    np.testing.assert_array_equal(held.q_cmd, q)
+    assert not held.velocity.any()
+    assert np.linalg.norm(ci.cycle(1e-3).dq_n) == pytest.approx(0.01 * 1e-4, rel=1e-6)  # ramps again
+    off = ci.cycle(1e-3, nullspace=False)
+    assert not off.dq_n.any() and np.linalg.norm(off.dq_p) < 1e-9
+
+
+def test_joint_limits_scale_the_nullspace_step(model):
+    ci = make(model, max_nullspace_speed=0.5, nullspace_ramp_time=0.0)
+    d = ci.cycle(1e-3).dq_n
+    i = int(np.argmax(np.abs(d)))
+    # put the fastest-moving joint 1e-4 rad from the limit it is moving towards
+    q = ci.q_cmd.copy()
+    q[i] = (model.upper[i] - 1e-4) if d[i] > 0 else (model.lower[i] + 1e-4)
+    ci.start(q)
+    for _ in range(20):
+        r = ci.cycle(1e-3)
+        assert model.lower[i] - 1e-12 <= ci.q_cmd[i] <= model.upper[i] + 1e-12
+    assert r.limited
+
+
+def test_stiffness_change_is_blended(model):
+    ci = make(model, stiffness_filter_time=0.1)
+    K2 = np.diag([3e5, 1e5])
+    ci.set_desired_stiffness(K2)
+    ci.cycle(1e-3)
+    assert ci.filter.value[0, 0] == pytest.approx(1e5 + 2e5 * (1 - math.exp(-0.01)), rel=1e-9)
+    for _ in range(2000):
+        ci.cycle(1e-3)
+    np.testing.assert_allclose(ci.objective.K_xd, K2, rtol=1e-6)   # e^-20 of the step left
+
+
+def test_finite_near_singularity():
+    model = p1.planar_model()
+    ci = CommandIntegrator(model, ControlSettings(K_q=p1.K_Q_P1, K_xd=p1.K_XD_P1,
+                                                  nullspace_ramp_time=0.0))
+    ci.start(np.array([0.3, 1e-7, -1e-7]))      # stretched out: J loses rank
+    for _ in range(50):
+        r = ci.cycle(1e-3)
+        assert np.all(np.isfinite(r.q_cmd)) and np.all(np.isfinite(r.velocity))
+        assert np.all(np.abs(r.velocity) <= model.velocity_limit + 1e-9)
+
+
+def test_monitor_reports_chosen_model(model):
+    ci = make(model, stiffness_model="paper")
+    mon = ci.monitor()
+    np.testing.assert_allclose(mon["K_x"], paper_stiffness(model.jacobian(ci.q_cmd), p1.K_Q_P1))
+    assert mon["model"] == "paper"
+    np.testing.assert_array_equal(mon["K_xd"], parse_stiffness([1e5, 1e5], 2))

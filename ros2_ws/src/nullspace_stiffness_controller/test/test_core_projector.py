@@ -1,0 +1,138 @@
+"""The null-space step: projector property, P1's scalings, closed-loop drift, joint limits."""
+import math
+
+import numpy as np
+import pytest
+
+from nullspace_stiffness_controller.core import limits, p1, scaling
+from nullspace_stiffness_controller.core.objectives import make_objective
+from nullspace_stiffness_controller.core.projector import NullspaceStep
+from nullspace_stiffness_controller.core.robot_model import RobotModel
+
+
+@pytest.fixture(scope="module")
+def planar():
+    return p1.planar_model()
+
+
+def _stepper(model, **kw):
+    obj = make_objective("offdiag", model, p1.K_XD_P1 if model.m == 2 else np.diag([1e5] * model.m), p1.K_Q_P1
+                         if model.n == 3 else np.diag(np.linspace(5e4, 3e3, model.n)))
+    return NullspaceStep(model, obj, **kw)
+
+
+def test_hard_limit_step_is_in_null_space_and_decreases_u(planar):
+    s = _stepper(planar)
+    q = p1.CASES[1].q_in
+    r = s.step(q, planar.fk(q))
+    assert np.linalg.norm(r.dq_n) == pytest.approx(0.01)           # eq 13 active
+    assert np.abs(r.J @ r.dq_n).max() < 1e-15                       # pure self-motion
+    # dq_p is only the curvature compensation: it cancels the 2nd-order tool motion of dq_n
+    # (~0.5 * 0.01^2 * 0.5 m = 2.5e-5 m), leaving the third order (< 1e-6 m)
+    motion_n = planar.fk(q + r.dq_n) - planar.fk(q)
+    assert 5e-6 < np.linalg.norm(motion_n) < 1e-4
+    assert np.linalg.norm(motion_n + r.J @ r.dq_p) < 1e-6
+    assert np.linalg.norm(planar.fk(q + r.dq) - planar.fk(q)) < 1e-6
+    u1 = s.objective.value(q + r.dq)
+    assert u1 < r.value                                              # descent
+    # first-order prediction of the decrease: grad . dq_n = -0.01 ||P grad||
+    grad = s.objective.gradient(q)
+    assert u1 - r.value == pytest.approx(grad @ r.dq_n, rel=0.05)
+
+
+def test_hard_limit_with_small_gain_is_linear_in_gradient(planar):
+    s = _stepper(planar, gamma=1e-9)
+    q = p1.CASES[1].q_in
+    r = s.step(q, planar.fk(q))
+    P = planar.nullspace_projector(q)
+    np.testing.assert_allclose(r.dq_n, -1e-9 * P @ s.objective.gradient(q), rtol=1e-10)
+    assert r.alpha == 1e-9
+
+
+def test_proportional_scaling_eq11(planar):
+    s = _stepper(planar, scaling="proportional", gamma=0.5, dq_n_max=10.0, curvature_compensation=False)
+    q = p1.CASES[1].q_in
+    x_d = planar.fk(q) + np.array([1e-3, -2e-3])
+    r = s.step(q, x_d)
+    assert np.linalg.norm(r.dq_n) == pytest.approx(0.5 * np.linalg.norm(r.dq_p))
+    np.testing.assert_allclose(r.J @ r.dq_p, [1e-3, -2e-3], atol=1e-15)
+    # no primary motion, no self-motion
+    r0 = s.step(q, planar.fk(q))
+    assert np.linalg.norm(r0.dq_n) == 0.0 and r0.alpha == 0.0
+
+
+def test_scaling_functions_edge_cases():
+    d = np.array([3.0, 4.0])
+    dq, a = scaling.hard_limit(d, math.inf, 0.01)
+    np.testing.assert_allclose(dq, [-0.006, -0.008])
+    assert scaling.hard_limit(np.zeros(2), 1.0, 0.01)[1] == 0.0
+    dq, a = scaling.proportional(d, np.array([0.0, 1.0]), 2.0, 1.0)
+    assert np.linalg.norm(dq) == pytest.approx(1.0)  # 2.0 requested, limit 1.0
+
+
+@pytest.mark.parametrize("gain,comp,bound", [(1.0, True, 1e-6), (1.0, False, 5e-5), (0.0, False, 5e-3)])
+def test_tcp_drift_over_case1(planar, gain, comp, bound):
+    s = _stepper(planar, primary_gain=gain, curvature_compensation=comp)
+    q = p1.CASES[1].q_in.copy()
+    x_d = planar.fk(q)
+    drift = 0.0
+    for _ in range(200):
+        q = q + s.step(q, x_d).dq
+        drift = max(drift, np.linalg.norm(planar.fk(q) - x_d))
+    assert drift < bound
+    if gain == 0.0:
+        assert drift > 1e-3  # P1's pure Euler scheme drifts by millimetres (paper: ~1.7 mm)
+
+
+def test_full_7dof_xyz_step_keeps_tcp():
+    model = RobotModel.from_urdf(task_axes=("x", "y", "z"))
+    s = _stepper(model)
+    q = np.array([0.3, 0.5, -0.4, -1.2, 0.3, 0.8, 0.1])
+    x_d = model.fk(q)
+    u0 = s.objective.value(q)
+    for _ in range(50):
+        q = q + s.step(q, x_d).dq
+    assert np.linalg.norm(model.fk(q) - x_d) < 1e-6
+    assert s.objective.value(q) < u0
+
+
+def test_set_dq_n_max_and_bad_configuration(planar):
+    s = _stepper(planar)
+    s.set_dq_n_max(2.96 * 0.001)   # a node: speed 2.96 rad/s at 1 kHz
+    q = p1.CASES[1].q_in
+    assert np.linalg.norm(s.step(q, planar.fk(q)).dq_n) == pytest.approx(2.96e-3)
+    for bad in (-1.0, math.nan, math.inf):
+        with pytest.raises(ValueError):
+            s.set_dq_n_max(bad)
+    with pytest.raises(ValueError):
+        _stepper(planar, scaling="nope")
+    with pytest.raises(ValueError):
+        _stepper(planar, primary_gain=2.0)
+
+
+def test_saturate_step_scales_null_space_part_first():
+    q = np.array([0.0, 1.0, 0.0])
+    lower, upper = -np.ones(3) * 1.05, np.ones(3) * 1.05
+    dq_p = np.array([0.01, 0.0, 0.0])
+    dq_n = np.array([0.0, 0.1, -0.1])
+    p, n, s_p, s_n = limits.saturate_step(q, dq_p, dq_n, lower, upper, np.full(3, np.inf), 1.0)
+    assert s_p == 1.0 and s_n == pytest.approx(0.5)
+    assert np.all(q + p + n <= upper + 1e-15)
+    # speed limit 0.02 rad per step: dq_p fits, dq_n scaled to 0.2
+    p, n, s_p, s_n = limits.saturate_step(q * 0, dq_p, dq_n, lower, upper, np.full(3, 0.02), 1.0)
+    assert s_n == pytest.approx(0.2)
+    # dq_p alone too large: primary scaled, null-space part dropped
+    p, n, s_p, s_n = limits.saturate_step(q * 0, np.array([0.05, 0, 0]), dq_n, lower, upper, np.full(3, 0.02), 1.0)
+    assert s_p == pytest.approx(0.4) and s_n == 0.0
+    # outside the range: moving back inwards is allowed
+    p, n, s_p, s_n = limits.saturate_step(np.array([1.2, 0, 0]), np.array([-0.01, 0, 0]), 0 * dq_n,
+                                          lower, upper, np.full(3, np.inf), 1.0)
+    assert s_p == 1.0
+
+
+def test_step_limited_respects_joint_limits(planar):
+    s = _stepper(planar)
+    q = np.array([0.0, -0.5, planar.upper[2] - 0.002])
+    r = s.step_limited(q, planar.fk(q), dt=0.001)
+    assert np.all(q + r.dq <= planar.upper + 1e-12)
+    assert np.all(np.abs(r.dq) <= planar.velocity_limit * 0.001 + 1e-12)

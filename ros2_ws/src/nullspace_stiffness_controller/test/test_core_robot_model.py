@@ -1,0 +1,149 @@
+"""RobotModel: FK, J, dJ/dq, J+ and P on the SIA10F URDF (planar reduced and full 7-DoF)."""
+import numpy as np
+import pytest
+
+from nullspace_stiffness_controller.core import p1
+from nullspace_stiffness_controller.core.robot_model import RobotModel, RobotModelError
+
+RNG = np.random.default_rng(3)
+FULL_AXES = [("x", "y", "z"), ("x", "y", "z", "rx", "ry", "rz")]
+
+
+@pytest.fixture(scope="module")
+def planar():
+    return p1.planar_model()
+
+
+def _random_q(model, rng=RNG):
+    return rng.uniform(0.8 * model.lower, 0.8 * model.upper)
+
+
+def test_default_urdf_path_exists():
+    assert RobotModel.default_urdf_path().is_file()
+
+
+def test_planar_model_active_joints_and_limits(planar):
+    assert planar.active_joints == p1.PLANAR_ACTIVE
+    assert (planar.n, planar.m) == (3, 2)
+    np.testing.assert_allclose(planar.upper, [3.1416, 2.35, 1.91])
+    np.testing.assert_allclose(planar.velocity_limit, [2.96, 2.96, 3.48])
+
+
+def test_case1_q_in_puts_tcp_at_x_d(planar):
+    # P1 Table I: x_d = [0.734, -0.090] m (printed to 1 mm), tcp in the plane z = 0.36 m
+    np.testing.assert_allclose(planar.fk(p1.CASES[1].q_in), p1.CASES[1].x_d, atol=5e-4)
+    R, p = planar.pose(p1.CASES[1].q_in)
+    assert p[2] == pytest.approx(p1.Z_PLANE, abs=1e-12)
+
+
+def test_reduced_jacobian_equals_eq15(planar):
+    for _ in range(200):
+        q = RNG.uniform(-np.pi, np.pi, 3)
+        np.testing.assert_allclose(planar.jacobian(q), p1.planar_jacobian_eq15(q), atol=1e-9, rtol=0)
+        np.testing.assert_allclose(planar.fk(q), p1.planar_fk(q), atol=1e-9, rtol=0)
+
+
+def _fd_jacobian_derivative(model, q, h=1e-6):
+    out = np.empty((model.n, model.m, model.n))
+    for k in range(model.n):
+        e = np.zeros(model.n)
+        e[k] = h
+        out[k] = (model.jacobian(q + e) - model.jacobian(q - e)) / (2 * h)
+    return out
+
+
+@pytest.mark.parametrize("axes", FULL_AXES)
+def test_jacobian_derivatives_match_central_differences_full(axes):
+    model = RobotModel.from_urdf(task_axes=axes)
+    for _ in range(20):
+        q = _random_q(model)
+        # central differences of a trigonometric J: truncation ~h^2 = 1e-12, rounding ~1e-10
+        np.testing.assert_allclose(model.jacobian_derivatives(q), _fd_jacobian_derivative(model, q),
+                                   atol=1e-8, rtol=0)
+
+
+def test_jacobian_derivatives_planar(planar):
+    q = np.array([0.3, -1.1, 0.9])
+    np.testing.assert_allclose(planar.jacobian_derivatives(q), _fd_jacobian_derivative(planar, q), atol=1e-8)
+
+
+def test_translation_jacobian_is_fk_derivative():
+    model = RobotModel.from_urdf(task_axes=("x", "y", "z"))
+    q = _random_q(model)
+    h = 1e-6
+    fd = np.stack([(model.fk(q + h * e) - model.fk(q - h * e)) / (2 * h) for e in np.eye(model.n)], axis=1)
+    np.testing.assert_allclose(model.jacobian(q), fd, atol=1e-8)
+
+
+def test_pinv_exact_away_from_singularity_and_projector(planar):
+    q = p1.CASES[1].q_in
+    J = planar.jacobian(q)
+    Jp = planar.pinv(J)
+    np.testing.assert_allclose(Jp, np.linalg.pinv(J), atol=1e-12)
+    P = planar.nullspace_projector(q)
+    np.testing.assert_allclose(J @ P, 0.0, atol=1e-12)
+    np.testing.assert_allclose(P @ P, P, atol=1e-12)
+    np.testing.assert_allclose(P, P.T, atol=1e-12)
+
+
+def test_pinv_at_singularity_is_finite_and_bounded(planar):
+    q = np.array([0.2, 0.0, 0.0])  # stretched arm: rank 1
+    J = planar.jacobian(q)
+    Jp = planar.pinv(J)
+    assert np.all(np.isfinite(Jp))
+    # damped least squares: ||J+|| <= 1 / (2 lambda), lambda^2 = damping at sigma_min = 0
+    assert np.linalg.norm(Jp, 2) <= 1.0 / (2 * np.sqrt(planar.damping)) + 1e-9
+    assert np.all(np.isfinite(planar.pinv(np.zeros((2, 3)))))
+    assert np.all(planar.pinv(np.full((2, 3), np.nan)) == 0.0)
+
+
+def test_task_error_with_rotation_is_zero_at_own_pose_and_small_rotation():
+    model = RobotModel.from_urdf(task_axes=("x", "y", "z", "rx", "ry", "rz"))
+    q = _random_q(model)
+    x = model.fk(q)
+    np.testing.assert_allclose(model.task_error(q, x), 0.0, atol=1e-10)
+    # a small joint step: the error to the new pose is ~ J dq to first order
+    dq = 1e-5 * RNG.standard_normal(model.n)
+    np.testing.assert_allclose(model.task_error(q, model.fk(q + dq)), model.jacobian(q) @ dq, atol=1e-9)
+
+
+def test_bad_inputs_are_rejected_with_reasons():
+    with pytest.raises(RobotModelError, match="no such joint"):
+        RobotModel.from_urdf(locked={"joint_x": 0.0})
+    with pytest.raises(RobotModelError, match="tool frame"):
+        RobotModel.from_urdf(tool_frame="nope")
+    with pytest.raises(RobotModelError, match="task_axes"):
+        RobotModel.from_urdf(task_axes=("x", "w"))
+    with pytest.raises(RobotModelError, match="active joints"):
+        p1.planar_model().jacobian(np.zeros(7))
+
+
+@pytest.mark.parametrize("axes", FULL_AXES + [("x", "y"), ("rx", "ry", "rz"), ("x", "z")])
+def test_contraction_and_second_order_match_tensor(axes):
+    model = RobotModel.from_urdf(task_axes=axes)
+    rng = np.random.default_rng(5)
+    for _ in range(10):
+        q = _random_q(model, rng)
+        J6 = model.full_jacobian(q)
+        dJ = model.derivatives(J6)
+        T = dJ.tensor
+        W = rng.standard_normal((model.m, model.n))
+        np.testing.assert_allclose(dJ.contract(W), np.einsum("aj,kaj->k", W, T), atol=1e-12)
+        v = 0.01 * rng.standard_normal(model.n)
+        np.testing.assert_allclose(dJ.second_order(v), np.einsum("k,kaj,j->a", v, T, v), atol=1e-15)
+
+
+def test_second_order_predicts_translation():
+    model = RobotModel.from_urdf(task_axes=("x", "y", "z"))
+    q = _random_q(model)
+    direction = RNG.standard_normal(model.n)
+    J6 = model.full_jacobian(q)
+    J, dJ = model.task_jacobian(J6), model.derivatives(J6)
+    errors = []
+    for scale in (0.01, 0.005):
+        v = scale * direction
+        err2 = np.linalg.norm(model.fk(q) + J @ v - model.fk(q + v))
+        err3 = np.linalg.norm(model.fk(q) + J @ v + 0.5 * dJ.second_order(v) - model.fk(q + v))
+        assert err3 < 0.1 * err2
+        errors.append(err3)
+    assert errors[1] == pytest.approx(errors[0] / 8, rel=0.1)  # third order: halving v divides by 8

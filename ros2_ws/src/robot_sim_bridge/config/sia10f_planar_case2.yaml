@@ -1,0 +1,19 @@
+# P1's experimental set-up on the SIA10F (Lukic & Petrovic 2019), CASE#2 start.
+# L, E, R, T are locked (L = +pi/2, E = -pi/2, R = 0, T = 0): S, U, B then have vertical axes and
+# the tcp moves in the horizontal plane z = 0.36 m as a planar 3R arm with l = 0.36, 0.36, 0.275 m,
+# (joint_s, joint_u, joint_b) = (q1, q2, q3) of P1. CASE#2 q_in = [0.455, -1.258, 0.472] rad puts the
+# tcp at x_d = (0.834, -0.190) m. Units: rad, N m/rad, N m s/rad, m, s.
+/**:
+  ros__parameters:
+    initial_positions: [0.455, 1.5707963267948966, -1.5707963267948966, -1.258, 0.0, 0.472, 0.0]
+    locked_joints: [joint_l, joint_e, joint_r, joint_t]
+    locked_positions: [1.5707963267948966, -1.5707963267948966, 0.0, 0.0]
+    # P1's identified K_q for S, U, B (the paper's "49.2, 18.4, 5.5" read as kN m/rad);
+    # the locked joints' values are unused while locked.
+    joint_stiffness: [49200.0, 49200.0, 18400.0, 18400.0, 5500.0, 5500.0, 5500.0]
+    joint_damping: [-1.0, -1.0, -1.0, -1.0, -1.0, -1.0, -1.0]   # auto: 2 * 0.7 * sqrt(k I_ii)
+    damping_ratio: 0.7
+    # Omron ZX-LT010 pair: 10 mm range, 3 um resolution.
+    sensor_resolution: 3.0e-6
+    sensor_range: 0.01
+    sensor_noise: 0.0

@@ -1,0 +1,22 @@
+"""QoS of the bridge's topics (part of the contract, see README).
+
+- State streams (joint_states, tcp_pose, tcp_displacement, applied_wrench, /clock): RELIABLE,
+  KEEP_LAST 10, VOLATILE. A reliable writer matches both reliable and best-effort readers
+  (qos_profile_sensor_data), so recorders and controllers can each pick; KEEP_LAST never blocks
+  the 1 kHz loop.
+- joint_commands: read RELIABLE, KEEP_LAST 10, VOLATILE: a lost command would break the
+  lock-step hand-shake (and determinism), so writers must be reliable (rclpy's default).
+- external_wrench: read RELIABLE, KEEP_LAST 10, VOLATILE: a wrench is a one-shot command that
+  must not be lost; writers must be reliable (the default) and should wait for the match.
+"""
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+STATE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
+                       reliability=ReliabilityPolicy.RELIABLE,
+                       durability=DurabilityPolicy.VOLATILE)
+COMMAND_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
+                         reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.VOLATILE)
+WRENCH_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
+                        reliability=ReliabilityPolicy.RELIABLE,
+                        durability=DurabilityPolicy.VOLATILE)

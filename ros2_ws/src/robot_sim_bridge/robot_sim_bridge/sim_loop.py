@@ -1,0 +1,118 @@
+"""The bridge's physics loop: publish the state, (lock-step) wait, step, pace (no rclpy).
+
+``SimLoop.run`` is the body of the physics thread. Every cycle, for sim time t:
+  1. snapshot the state at t and hand it to ``publish`` (the node's publishers);
+  2. in lock-step mode, wait (at most ``lockstep_timeout`` wall seconds) for the joint
+     command stamped t (``submit_command(..., stamp_ns=t)``);
+  3. apply the command time-out (no command for ``command_timeout`` sim seconds: hold the
+     last positions, zero commanded velocity) and step the physics from t to t + dt;
+  4. wait for the next deadline of the ``Pacer``.
+Everything that touches the simulation holds ``mutex`` (services, commands, the step).
+"""
+from __future__ import annotations
+
+import threading
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+from .commands import JointCommand
+from .laser_sensor import LaserSensorPair
+from .pacing import LockstepGate, Pacer
+from .sim_core import SimCore
+
+
+@dataclass
+class Snapshot:
+    """The state at one instant: stamp (integer ns of sim time), joint vectors (rad, rad/s,
+    N m), the tcp pose in base_link (m, quaternion x y z w), the wrench acting (N, N m, base)."""
+
+    stamp_ns: int
+    step: int
+    q: np.ndarray
+    qd: np.ndarray
+    tau: np.ndarray
+    tcp_position: np.ndarray
+    tcp_orientation: np.ndarray
+    force: np.ndarray
+    torque: np.ndarray
+
+
+class SimLoop:
+    """Runs a SimCore in real time (or faster, or lock-stepped) and publishes its state."""
+
+    def __init__(self, sim: SimCore, sensor: LaserSensorPair,
+                 publish: Callable[[Snapshot], None], real_time_factor: float = 1.0):
+        self.sim = sim
+        self.sensor = sensor
+        self.publish = publish
+        self.mutex = threading.RLock()
+        self.pacer = Pacer(sim.dt, real_time_factor)
+        self.gate = LockstepGate()
+        self.lockstep = False
+        self.lockstep_timeout = 0.05
+        self.command_timeout = 0.1
+        self.dt_ns = int(round(sim.dt * 1e9))
+        self._last_command_step = 0
+        self._stop = threading.Event()
+        self._thread: threading.Thread | None = None
+
+    @property
+    def stamp_ns(self) -> int:
+        return self.sim.steps * self.dt_ns
+
+    def snapshot(self) -> Snapshot:
+        with self.mutex:
+            s = self.sim
+            force, torque = s.applied_wrench()
+            return Snapshot(self.stamp_ns, s.steps, s.q.copy(), s.qd.copy(), s.tau.copy(),
+                            s.tcp_position.copy(), s.tcp_orientation.copy(), force, torque)
+
+    def submit_command(self, cmd: JointCommand, stamp_ns: int | None = None) -> None:
+        """Apply an accepted joint command from the next step on; answer the lock-step gate."""
+        with self.mutex:
+            q_cmd, qd_cmd = self.sim.q_cmd.copy(), self.sim.qd_cmd.copy()
+            for i, v in cmd.positions.items():
+                q_cmd[i] = v
+                qd_cmd[i] = cmd.velocities.get(i, 0.0)
+            self.sim.set_command(q_cmd, qd_cmd)
+            self.mark_command()
+        if stamp_ns is not None:
+            self.gate.answer(stamp_ns)
+
+    def mark_command(self) -> None:
+        """Restart the command time-out (at start, on reset, on every accepted command)."""
+        self._last_command_step = self.sim.steps
+
+    def step_once(self) -> None:
+        """Command time-out, then one physics step (holds the mutex)."""
+        with self.mutex:
+            quiet = (self.sim.steps - self._last_command_step) * self.sim.dt
+            if quiet > self.command_timeout and np.any(self.sim.qd_cmd):
+                self.sim.qd_cmd = np.zeros(self.sim.n)
+            self.sim.step()
+
+    def run(self) -> None:
+        """The physics thread: until ``stop()``."""
+        while not self._stop.is_set():
+            snap = self.snapshot()
+            if self.lockstep:
+                self.gate.expect(snap.stamp_ns)
+            self.publish(snap)
+            if self.lockstep:
+                self.gate.wait(self.lockstep_timeout)
+            if self._stop.is_set():
+                break
+            self.step_once()
+            self.pacer.wait()
+
+    def start(self) -> None:
+        self._thread = threading.Thread(target=self.run, name="sim_loop", daemon=True)
+        self._thread.start()
+
+    def stop(self, timeout: float = 2.0) -> None:
+        self._stop.set()
+        self.gate.release()
+        if self._thread is not None:
+            self._thread.join(timeout)

@@ -1,0 +1,147 @@
+"""sim_core: PyBullet physics of the SIA10F (no ROS): static stiffness, locks, stability.
+
+The static test is the physics of the whole project: at CASE#1's q_in with L, E, R, T locked,
+74 N at the tcp must move it by C_x F, C_x = J K_q^-1 J^T (planar J of P1 eq 15).
+"""
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from nullspace_stiffness_controller.core import p1, stiffness
+from robot_sim_bridge.joint_dynamics import JointParams, default_damping
+from robot_sim_bridge.sim_core import SimCore
+
+URDF = str(Path(__file__).resolve().parents[1] / "urdf" / "sia10f.urdf")
+K7 = np.array([4.92e4, 4.92e4, 1.84e4, 1.84e4, 5.5e3, 5.5e3, 5.5e3])
+ACTIVE, LOCKED = [0, 3, 5], [1, 2, 4, 6]
+
+
+def planar_q(q_planar):
+    return np.array([p1.planar_to_joints(q_planar)[n] for n in p1.JOINTS_7])
+
+
+def make_sim(q0, locked=LOCKED, friction=None, backlash=None):
+    sim = SimCore(URDF)
+    sim.reset(q0)
+    inertia = np.diag(sim.mass_matrix(q0))
+    sim.set_params(JointParams.create(K7, default_damping(K7, inertia), friction, backlash))
+    for i in locked:
+        sim.lock(i, q0[i])
+    return sim
+
+
+def settle(sim, seconds, q0=None, lock_err=None):
+    worst = 0.0
+    for _ in range(int(round(seconds / sim.dt))):
+        sim.step()
+        if q0 is not None:
+            worst = max(worst, float(np.abs(sim.q - q0)[LOCKED].max()))
+    return worst
+
+
+@pytest.mark.parametrize("force", [p1.EXC1, p1.EXC2], ids=["exc1_x", "exc2_y"])
+def test_static_stiffness_matches_compliance_model(force):
+    q_in = p1.CASES[1].q_in
+    q0 = planar_q(q_in)
+    sim = make_sim(q0)
+    p_ref = sim.tcp_position.copy()
+    sim.set_wrench([force[0], force[1], 0.0], [0.0, 0.0, 0.0])
+    lock_err = settle(sim, 0.4, q0)
+    dx = (sim.tcp_position - p_ref)[:2]
+    J = p1.planar_jacobian_eq15(q_in)
+    model = stiffness.compliance(J, p1.K_Q_P1) @ force
+    paper = np.linalg.solve(stiffness.paper_stiffness(J, p1.K_Q_P1), force)
+    err = np.linalg.norm(dx - model) / np.linalg.norm(model)
+    err8 = np.linalg.norm(dx - paper) / np.linalg.norm(dx)
+    print(f"\nF {force} N: physics dx {dx * 1e3} mm, C_x F {model * 1e3} mm (rel. error {err:.4f}),"
+          f" eq (8) K_x^-1 F {paper * 1e3} mm (differs from physics by {err8:.3f}),"
+          f" locked joints moved {lock_err:.2e} rad")
+    # 2 %: the issue's bound; the geometric nonlinearity of a ~0.5 mm deflection is ~0.4 %
+    assert err < 0.02
+    assert lock_err < 1e-6
+    assert np.abs(sim.qd).max() < 1e-6  # settled
+
+
+def test_case2_start_puts_tcp_at_its_x_d():
+    sim = make_sim(planar_q(p1.CASES[2].q_in))
+    assert sim.tcp_position[:2] == pytest.approx(p1.CASES[2].x_d, abs=1e-3)  # x_d printed to mm
+    assert sim.tcp_position[2] == pytest.approx(0.36, abs=1e-9)
+
+
+def test_locks_hold_while_active_joints_move_under_load():
+    q0 = planar_q(p1.CASES[1].q_in)
+    sim = make_sim(q0)
+    sim.set_wrench([74.0, 0.0, 0.0], [0.0, 0.0, 0.0])
+    cmd = q0.copy()
+    cmd[ACTIVE] += [0.05, -0.08, 0.1]
+    sim.set_command(cmd, np.zeros(7))
+    worst = settle(sim, 0.3, q0)
+    assert np.abs(sim.q - q0)[ACTIVE].min() > 0.04  # the active joints did move
+    assert worst < 1e-6
+
+
+def test_lock_at_another_angle_is_reached_at_lock_speed_and_held():
+    q0 = planar_q(p1.CASES[1].q_in)
+    sim = make_sim(q0)
+    sim.lock_speed = 0.5
+    sim.lock(3, q0[3] + 0.05)  # joint_u, 0.05 rad away: 0.1 s at 0.5 rad/s
+    settle(sim, 0.05)
+    assert sim.q[3] == pytest.approx(q0[3] + 0.025, abs=1e-3)
+    settle(sim, 0.1)
+    assert sim.q[3] == pytest.approx(q0[3] + 0.05, abs=1e-9)
+    sim.unlock(3)
+    settle(sim, 0.1)
+    assert sim.q[3] == pytest.approx(q0[3] + 0.05, abs=1e-6)  # compliant about where it was
+
+
+def test_all_seven_joints_free_are_stable_and_hold_gravity():
+    """T on 2.5e-4 kg m^2 with 5.5e3 N m/rad would diverge with an explicit spring at 1 ms."""
+    q0 = np.array([0.3, 0.5, -0.4, -1.2, 0.3, 0.8, 0.2])
+    sim = make_sim(q0, locked=[])
+    settle(sim, 0.2)
+    assert np.abs(sim.q - q0).max() < 1e-9  # gravity compensated exactly
+    cmd = q0 + 0.01
+    sim.set_command(cmd)
+    settle(sim, 0.3)
+    assert np.abs(sim.q - cmd).max() < 1e-6 and np.all(np.isfinite(sim.qd))
+
+
+def test_tool_wrench_torque_is_j_transpose_of_the_wrench():
+    q0 = np.array([0.3, 0.5, -0.4, -1.2, 0.3, 0.8, 0.2])
+    sim = make_sim(q0, locked=[])
+    sim.set_wrench([10.0, -20.0, 30.0], [1.0, 2.0, -3.0], "tcp")
+    settle(sim, 0.4)
+    jv, jw = sim.tool_jacobian()
+    f, m = sim.applied_wrench()
+    assert sim.q - q0 == pytest.approx((jv.T @ f + jw.T @ m) / K7, rel=1e-6, abs=1e-12)
+
+
+def test_backlash_and_friction():
+    q0 = planar_q(p1.CASES[1].q_in)
+    backlash = np.zeros(7)
+    backlash[5] = 0.002
+    sim = make_sim(q0, backlash=backlash)
+    cmd = q0.copy()
+    cmd[5] += 0.0008  # inside the +-1 mm rad play: no torque
+    sim.set_command(cmd)
+    settle(sim, 0.1)
+    assert sim.q[5] == pytest.approx(q0[5], abs=1e-9)
+    cmd[5] = q0[5] + 0.003  # beyond: the spring pulls the joint into the play band
+    sim.set_command(cmd)
+    settle(sim, 0.3)
+    assert cmd[5] - 0.001 - 1e-7 <= sim.q[5] <= cmd[5] + 0.001  # it rests anywhere in the play
+    friction = np.zeros(7)
+    friction[5] = 5.0
+    sim = make_sim(q0, friction=friction)
+    cmd = q0.copy()
+    cmd[5] += 5e-4  # spring torque 2.75 N m < 5 N m: the joint sticks
+    sim.set_command(cmd)
+    settle(sim, 0.2)
+    assert abs(sim.q[5] - q0[5]) < 1e-5
+    cmd[5] = q0[5] + 0.003  # 16.5 N m > 5 N m: it slides and stops within f/k of q_cmd
+    sim.set_command(cmd)
+    worst = settle(sim, 0.3, q0)
+    assert abs(sim.q[5] - cmd[5]) <= 5.0 / 5.5e3 + 1e-9
+    assert sim.q[5] - q0[5] > 0.003 - 5.0 / 5.5e3 - 1e-9
+    assert abs(sim.qd[5]) < 1e-9 and worst < 1e-6

@@ -1,0 +1,224 @@
+"""bag_recorder: record topics of the graph, as serialized CDR, into a rosbag2-layout MCAP bag.
+
+    bag_recorder -o runs/case1 [TOPIC ...] [--exclude REGEX] [--ros-args ...]
+
+Topics (default: every topic with a publisher) are discovered by name and type every
+``discovery_period`` s and subscribed with ``raw=True`` with a QoS that matches their
+publishers. Callbacks only enqueue ``(topic, bytes, receive time)``; a writer thread owns the
+:class:`BagWriter` (so the executor never waits on the disk) and flushes every
+``flush_period`` s. SIGINT/SIGTERM finalise the file; after SIGKILL every flushed chunk is
+readable (see bag_reader.reindex). Parameters of every node and the run information go into
+MCAP metadata records (``parameters:<node>``, ``run_info``).
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import queue
+import signal
+import sys
+import threading
+
+import rclpy
+import rclpy.utilities
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
+
+from . import bag_format, recording
+from .bag_format import BagFormatError, QosSpec
+from .bag_writer import BagWriter, now_ns
+from .param_snapshot import ParameterSnapshots
+
+_STOP = object()
+_FLUSH = object()
+
+
+def message_class(type_name: str):
+    """The Python class of ``pkg/msg/Type`` (raises BagFormatError if not importable)."""
+    pkg, sub, name = bag_format.split_type(type_name)
+    try:
+        return getattr(importlib.import_module(f"{pkg}.{sub}"), name)
+    except (ImportError, AttributeError) as exc:
+        raise BagFormatError(f"message type {type_name} is not importable: {exc}") from exc
+
+
+def qos_spec(profile) -> QosSpec:
+    """rclpy QoSProfile -> QosSpec."""
+    def dur(d):
+        ns = d.nanoseconds
+        return (ns // 1_000_000_000, ns % 1_000_000_000)
+    return QosSpec(history=int(profile.history), depth=int(profile.depth),
+                   reliability=int(profile.reliability), durability=int(profile.durability),
+                   liveliness=int(profile.liveliness), deadline=dur(profile.deadline),
+                   lifespan=dur(profile.lifespan),
+                   liveliness_lease_duration=dur(profile.liveliness_lease_duration),
+                   avoid_ros_namespace_conventions=bool(profile.avoid_ros_namespace_conventions))
+
+
+class WriterThread(threading.Thread):
+    """Owns the BagWriter: drains the queue, flushes every ``flush_period`` s."""
+
+    def __init__(self, writer: BagWriter, flush_period: float):
+        super().__init__(name="bag_writer", daemon=True)
+        self.writer = writer
+        self.queue: queue.SimpleQueue = queue.SimpleQueue()
+        self.flush_period = flush_period
+        self.error: Exception | None = None
+
+    def run(self) -> None:
+        last_flush = now_ns()
+        while True:
+            try:
+                item = self.queue.get(timeout=self.flush_period)
+            except queue.Empty:
+                item = _FLUSH
+            try:
+                if item is _STOP:
+                    return
+                if item is not _FLUSH:
+                    kind, args = item
+                    getattr(self.writer, kind)(*args)
+                if now_ns() - last_flush > self.flush_period * 1e9:
+                    self.writer.flush()
+                    last_flush = now_ns()
+            except Exception as exc:  # noqa: BLE001 - keep draining, report at the end
+                self.error = exc
+
+
+class BagRecorder(Node):
+    """The recorder node: discovery, raw subscriptions, parameter snapshots."""
+
+    def __init__(self, **kwargs):
+        super().__init__("bag_recorder", **kwargs)
+
+        def declare(name, default, description):
+            return self.declare_parameter(name, default, ParameterDescriptor(
+                description=description, read_only=True)).value
+        output = declare("output", "", "bag folder to create (default rosbag2_<date>)")
+        self.filter = recording.TopicFilter(
+            recording.normalise_topics(declare("topics", [""], "topics to record; empty = all")),
+            declare("exclude", "", "regex of topics not to record (with topics empty)"),
+            declare("include_hidden", False, "also record hidden topics (a '_' component)"))
+        self.depth = declare("queue_depth", 1000, "subscription history depth (messages)")
+        chunk_size = declare("chunk_size", 262144, "MCAP chunk size (bytes)")
+        compression = declare("compression", "zstd", "chunk compression: zstd, lz4, none")
+        flush_period = declare("flush_period", 0.5, "flush to disk every (s); SIGKILL loses "
+                                                    "at most this much")
+        self.record_parameters = declare("record_parameters", True, "snapshot node parameters")
+        discovery_period = declare("discovery_period", 0.5, "topic discovery period (s)")
+        if flush_period <= 0.0 or discovery_period <= 0.0 or self.depth < 1 or chunk_size < 1:
+            raise BagFormatError("flush_period, discovery_period, queue_depth and chunk_size "
+                                 "must be positive")
+        self.bag = BagWriter(output or recording.default_bag_name(), chunk_size=chunk_size,
+                             compression=compression,
+                             custom_data={"recorder": "stiffness_identification/bag_recorder"})
+        self.worker = WriterThread(self.bag, flush_period)
+        self.worker.queue.put(("add_metadata", ("run_info", recording.run_info())))
+        self.worker.start()
+        self.subs: dict[str, object] = {}
+        self.skipped: set[str] = set()
+        self.received = 0
+        self.params = ParameterSnapshots(self, self._on_parameters)
+        self.create_timer(discovery_period, self.discover)
+        self.discover()
+        self.get_logger().info(f"recording to {self.bag.folder}")
+
+    def _on_parameters(self, fqn: str, values: dict[str, str]) -> None:
+        self.worker.queue.put(("add_metadata", (f"parameters:{fqn}", values)))
+
+    def discover(self) -> None:
+        for topic, types in self.get_topic_names_and_types():
+            if topic in self.subs or topic in self.skipped or not self.filter.accepts(topic):
+                continue
+            publishers = self.get_publishers_info_by_topic(topic)
+            if not publishers:
+                continue   # wait for a publisher: its QoS decides ours
+            try:
+                self._subscribe(topic, types[0], [qos_spec(p.qos_profile) for p in publishers])
+            except BagFormatError as exc:
+                self.skipped.add(topic)
+                self.get_logger().warning(f"not recording {topic}: {exc}")
+        if self.record_parameters:
+            self.params.poll()
+
+    def _subscribe(self, topic: str, type_name: str, offered: list[QosSpec]) -> None:
+        cls = message_class(type_name)
+        definition = bag_format.message_definition(type_name)
+        with_header = recording.starts_with_header(definition)
+        spec = recording.subscription_qos(offered, self.depth)
+        qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=spec.depth,
+                         reliability=ReliabilityPolicy(spec.reliability),
+                         durability=DurabilityPolicy(spec.durability))
+        put = self.worker.queue.put
+
+        def on_message(data: bytes) -> None:
+            stamp = now_ns()
+            self.received += 1
+            publish = recording.header_stamp_ns(data) if with_header else None
+            put(("write", (topic, data, stamp, publish or stamp)))
+        put(("add_topic", (topic, type_name, offered, definition)))
+        self.subs[topic] = self.create_subscription(cls, topic, on_message, qos, raw=True)
+        self.get_logger().info(f"recording {topic} [{type_name}] "
+                               f"({'best effort' if spec.reliability == 2 else 'reliable'})")
+
+    def finish(self) -> int:
+        """Stop subscribing, drain the queue, finalise the bag; return the messages written."""
+        for sub in self.subs.values():
+            self.destroy_subscription(sub)
+        self.worker.queue.put(_STOP)
+        self.worker.join()
+        self.bag.close()
+        if self.worker.error:
+            self.get_logger().error(f"writer error: {self.worker.error}")
+        return self.bag.message_count
+
+
+def parse_args(argv: list[str]) -> list[Parameter]:
+    """Plain command-line options (ROS arguments removed) -> parameter overrides."""
+    user = rclpy.utilities.remove_ros_args(argv)[1:]
+    parser = argparse.ArgumentParser(prog="bag_recorder", description=__doc__.split("\n")[0])
+    parser.add_argument("topics", nargs="*", help="topics (default: all)")
+    parser.add_argument("-o", "--output", help="bag folder to create")
+    parser.add_argument("--exclude", help="regex of topics to leave out")
+    parser.add_argument("--compression", choices=["zstd", "lz4", "none"])
+    args = parser.parse_args(user)
+    out = [Parameter("topics", value=list(args.topics))] if args.topics else []
+    out += [Parameter(key, value=getattr(args, key))
+            for key in ("output", "exclude", "compression") if getattr(args, key)]
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv if argv is None else argv)
+    overrides = parse_args(argv)
+    rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
+    stop = threading.Event()
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda *_: stop.set())
+    try:
+        node = BagRecorder(parameter_overrides=overrides)
+    except BagFormatError as exc:
+        print(f"bag_recorder: {exc}", file=sys.stderr, flush=True)
+        rclpy.try_shutdown()
+        return 2
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    try:
+        while not stop.is_set():
+            executor.spin_once(timeout_sec=0.1)
+    finally:
+        count = node.finish()
+        node.get_logger().info(f"bag closed: {count} messages in {node.bag.folder} "
+                               f"({node.received} received)")
+        executor.remove_node(node)
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

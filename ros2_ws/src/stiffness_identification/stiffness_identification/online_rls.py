@@ -1,0 +1,144 @@
+"""Online K_x(t): recursive least squares with exponential forgetting on δx_k = C_x F_k + b.
+
+Each sample k gives m equations y_k = Φ_k θ with θ = [upper triangle of C_x (m/N); b (m)] and
+Φ_k = [E_1 F_k, ..., E_p F_k, I_m] (E_j the unit symmetric matrices). The standard vector RLS
+
+    G = P Φᵀ (λ I + Φ P Φᵀ)⁻¹,   θ ← θ + G (y − Φ θ),   P ← (P − G Φ P) / λ
+
+minimises Σ_j λ^(k−j) ‖y_j − Φ_j θ‖²: an exponential window of time constant
+T = dt / (1 − λ) (s) for a sample period dt. The estimate is a weighted average of C_x over the
+recent past, so a drifting C_x(t) is tracked with a lag of about T (s) (the centroid of the window
+for T ≫ dt), and its noise falls as 1/sqrt(samples in the window). The excitation must span the
+task axes within one window (a rotating force with period ≤ T does), otherwise P blows up along the
+unexcited direction: :attr:`RecursiveCompliance.condition` measures that.
+
+Internally y is in units of ``displacement_scale`` and F of ``force_scale`` so that θ is O(1).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .static_fit import symmetric_basis
+
+
+def forgetting_factor(time_constant: float, sample_period: float) -> float:
+    """λ = 1 − dt / T (dimensionless) for a window time constant T (s) and sample period dt (s)."""
+    if time_constant <= sample_period or sample_period <= 0:
+        raise ValueError(f"time constant {time_constant} s must exceed the sample period {sample_period} s")
+    return 1.0 - sample_period / time_constant
+
+
+class RecursiveCompliance:
+    """Vector RLS with forgetting for a symmetric compliance C_x (and a sensor offset b)."""
+
+    def __init__(self, m: int = 2, forgetting: float = 0.999, fit_offset: bool = True,
+                 force_scale: float = 74.0, displacement_scale: float = 1e-4,
+                 initial_covariance: float = 1e3):
+        if not 0.0 < forgetting <= 1.0:
+            raise ValueError(f"forgetting factor must be in (0, 1], got {forgetting}")
+        self.m = m
+        self.lam = float(forgetting)
+        self.fit_offset = fit_offset
+        self.fs = float(force_scale)
+        self.ds = float(displacement_scale)
+        self._basis = symmetric_basis(m)
+        self.p_c = len(self._basis)
+        self.n_par = self.p_c + (m if fit_offset else 0)
+        self.p0 = float(initial_covariance)
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget everything: θ = 0, P = p0 I."""
+        self.theta = np.zeros(self.n_par)
+        self.P = self.p0 * np.eye(self.n_par)
+        self.count = 0
+
+    def regressor(self, force) -> np.ndarray:
+        """Φ (m, n_par) for a force (N), in the scaled units."""
+        f = np.asarray(force, dtype=float) / self.fs
+        cols = [e @ f for e in self._basis]
+        if self.fit_offset:
+            cols += list(np.eye(self.m))
+        return np.column_stack(cols)
+
+    def update(self, force, displacement) -> np.ndarray:
+        """One RLS step with a force (N) and the displacement it produced (m); returns the
+        prediction error y − Φθ before the update (m)."""
+        phi = self.regressor(force)
+        y = np.asarray(displacement, dtype=float) / self.ds
+        if not (np.all(np.isfinite(phi)) and np.all(np.isfinite(y))):
+            raise ValueError("force and displacement must be finite")
+        err = y - phi @ self.theta
+        pp = self.P @ phi.T
+        gain = pp @ np.linalg.inv(self.lam * np.eye(self.m) + phi @ pp)
+        self.theta = self.theta + gain @ err
+        self.P = (self.P - gain @ phi @ self.P) / self.lam
+        self.P = 0.5 * (self.P + self.P.T)
+        self.count += 1
+        return err * self.ds
+
+    @property
+    def compliance(self) -> np.ndarray:
+        """C_x (m/N)."""
+        c = sum(t * e for t, e in zip(self.theta[:self.p_c], self._basis))
+        return c * self.ds / self.fs
+
+    @property
+    def stiffness(self) -> np.ndarray | None:
+        """K_x = C_x⁻¹ (N/m), or None while C_x is not positive definite (not converged)."""
+        c = self.compliance
+        if np.linalg.eigvalsh(c)[0] <= 0:
+            return None
+        return np.linalg.inv(c)
+
+    @property
+    def offset(self) -> np.ndarray:
+        """b (m)."""
+        return self.theta[self.p_c:] * self.ds if self.fit_offset else np.zeros(self.m)
+
+    @property
+    def condition(self) -> float:
+        """Condition number of P: large when a direction of C_x is not being excited."""
+        w = np.linalg.eigvalsh(self.P)
+        return float(w[-1] / max(w[0], 1e-300))
+
+    def relative_uncertainty(self, noise_std: float) -> float:
+        """Standard error of the compliance entries, relative to the largest |C entry|, for a white
+        displacement noise σ (m): σ·sqrt(diag P) (P is the windowed (ΦᵀΦ)⁻¹ of the RLS)."""
+        c = self.compliance
+        scale = np.abs(c).max()
+        if scale == 0:
+            return float("inf")
+        std_c = np.sqrt(np.clip(np.diag(self.P)[:self.p_c], 0, None)) * (noise_std / self.ds) \
+            * self.ds / self.fs
+        return float(std_c.max() / scale)
+
+
+def settling_time(t, rel_error, tolerance: float = 0.05) -> float:
+    """First time after which ``rel_error`` stays ≤ tolerance to the end (s); inf if never."""
+    t = np.asarray(t, dtype=float)
+    bad = np.nonzero(~(np.asarray(rel_error, dtype=float) <= tolerance))[0]
+    if bad.size == 0:
+        return float(t[0])
+    if bad[-1] == t.size - 1:
+        return float("inf")
+    return float(t[bad[-1] + 1])
+
+
+def best_lag(t, estimate, model, max_lag: float) -> tuple[float, float]:
+    """Time shift τ ∈ [0, max_lag] (s) minimising the RMS of estimate(t) − model(t − τ) (entries
+    flattened); returns (τ, RMS at τ). Measures the lag of the estimator against a model series."""
+    t = np.asarray(t, dtype=float)
+    est = np.asarray(estimate, dtype=float).reshape(t.size, -1)
+    mod = np.asarray(model, dtype=float).reshape(t.size, -1)
+    dt = np.median(np.diff(t))
+    best = (0.0, float("inf"))
+    for tau in np.arange(0.0, max_lag + dt / 2, dt):
+        keep = t - tau >= t[0]
+        if keep.sum() < 2:
+            break
+        shifted = np.column_stack([np.interp(t[keep] - tau, t, mod[:, j]) for j in range(mod.shape[1])])
+        rms = float(np.sqrt(np.mean((est[keep] - shifted) ** 2)))
+        if rms < best[1]:
+            best = (float(tau), rms)
+    return best

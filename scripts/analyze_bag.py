@@ -1,0 +1,45 @@
+#!/usr/bin/env python3
+"""Analyse a recorded run offline (no ROS graph needed): recompute the controller's stiffness
+trajectory and the identification from the bag, write report.md + report.json + PNG figures.
+
+    scripts/analyze_bag.py BAG [-o OUT_DIR]
+
+BAG is a bag folder (metadata.yaml + .mcap, as written by bag_recorder) or an .mcap file; a bag
+whose recorder was killed is read up to its last complete chunk. OUT_DIR defaults to
+BAG/analysis. Topics that are not in the bag are reported as missing, with what that costs.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("bag", type=Path)
+    parser.add_argument("-o", "--out", type=Path, help="report folder (default BAG/analysis)")
+    parser.add_argument("--min-plateau", type=float, default=0.5,
+                        help="shortest constant-force interval used (s)")
+    args = parser.parse_args(argv)
+    from stiffness_identification.bag_analysis import AnalysisOptions
+    from stiffness_identification.bag_format import BagFormatError
+    from stiffness_identification.bag_report import analyze
+
+    bag = args.bag
+    out = args.out or ((bag if bag.is_dir() else bag.parent) / "analysis")
+    try:
+        report = analyze(bag, out, AnalysisOptions(min_plateau=args.min_plateau))
+    except BagFormatError as exc:
+        print(f"analyze_bag: {exc}", file=sys.stderr)
+        return 2
+    print(f"report: {out / 'report.md'}")
+    for name in report["figures"]:
+        print(f"figure: {out / name}")
+    for reason in report["missing"].values():
+        print(f"missing: {reason}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

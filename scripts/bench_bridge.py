@@ -1,0 +1,143 @@
+#!/usr/bin/env python3
+"""Benchmark of robot_sim_bridge: prints figures, asserts nothing.
+
+1. physics rate of SimCore alone (steps/s; 7 joints; P1's planar locks + 74 N, and all free);
+2. the sim_bridge process at real_time_factor 0 (free running): sim steps per wall second;
+3. the sim_bridge process in lock-step with an in-process responder: steps per wall second;
+4. the sim_bridge process at real_time_factor 1.0: joint_states rate and inter-arrival period
+   percentiles as seen by a subscriber (reliable or sensor-data QoS).
+
+Run:  source scripts/env.sh && python scripts/bench_bridge.py [--seconds 5]
+The machine is shared: compare figures from one run, and look at the load average printed.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import random
+import sys
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+CONFIG = ROOT / "ros2_ws" / "src" / "robot_sim_bridge" / "config" / "sia10f_planar.yaml"
+
+
+def physics_rate(seconds: float, locked: bool) -> float:
+    from robot_sim_bridge.bridge_node import default_urdf
+    from robot_sim_bridge.joint_dynamics import JointParams, default_damping
+    from robot_sim_bridge.sim_core import SimCore
+
+    sim = SimCore(default_urdf())
+    q0 = np.array([0.6, np.pi / 2, -np.pi / 2, -1.7, 0.0, 1.2, 0.0])
+    sim.reset(q0)
+    k = np.array([4.92e4, 4.92e4, 1.84e4, 1.84e4, 5.5e3, 5.5e3, 5.5e3])
+    sim.set_params(JointParams.create(k, default_damping(k, np.diag(sim.mass_matrix(q0)))))
+    if locked:
+        for i in (1, 2, 4, 6):
+            sim.lock(i, q0[i])
+    sim.set_wrench([74.0, 0.0, 0.0], [0.0, 0.0, 0.0])
+    n, t0 = 0, time.perf_counter()
+    while time.perf_counter() - t0 < seconds:
+        sim.step()
+        n += 1
+    rate = n / (time.perf_counter() - t0)
+    sim.close()
+    return rate
+
+
+class Listener:
+    """In-process rclpy subscriber on the graph's domain, recording arrival times and stamps."""
+
+    def __init__(self, domain_id: int, reliable: bool, respond: bool = False):
+        import rclpy
+        from rclpy.executors import SingleThreadedExecutor
+        from rclpy.qos import qos_profile_sensor_data
+        from sensor_msgs.msg import JointState
+
+        os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+        os.environ["ROS_DOMAIN_ID"] = str(domain_id)
+        self.ctx = rclpy.Context()
+        rclpy.init(context=self.ctx, domain_id=domain_id)
+        self.node = rclpy.create_node("bench_listener", context=self.ctx)
+        self.arrivals: list[float] = []
+        self.stamps: list[int] = []
+        self.respond = respond
+        self.pub = self.node.create_publisher(JointState, "joint_commands", 10)
+        self._cmd = JointState(name=["joint_s"], position=[0.6])
+        qos = 100 if reliable else qos_profile_sensor_data
+        self.node.create_subscription(JointState, "joint_states", self._on, qos)
+        self.executor = SingleThreadedExecutor(context=self.ctx)
+        self.executor.add_node(self.node)
+        self.thread = threading.Thread(target=self.executor.spin, daemon=True)
+        self.thread.start()
+
+    def _on(self, msg) -> None:
+        self.arrivals.append(time.perf_counter())
+        self.stamps.append(msg.header.stamp.sec * 10**9 + msg.header.stamp.nanosec)
+        if self.respond:
+            self._cmd.header.stamp = msg.header.stamp
+            self.pub.publish(self._cmd)
+
+    def window(self, seconds: float) -> tuple[np.ndarray, np.ndarray]:
+        self.arrivals.clear()
+        self.stamps.clear()
+        time.sleep(seconds)
+        return np.array(self.arrivals), np.array(self.stamps)
+
+    def close(self) -> None:
+        self.executor.shutdown()
+        self.node.destroy_node()
+        self.ctx.try_shutdown()
+
+
+def run_bridge(params: dict, seconds: float, reliable: bool = True, respond: bool = False):
+    from nullspace_stiffness_controller.process_graph import ProcessGraph, pick_domain_id
+
+    domain = pick_domain_id(random.SystemRandom().randrange(1 << 30))
+    with ProcessGraph(domain_id=domain) as graph:
+        graph.start_node("robot_sim_bridge", "sim_bridge", params=params, params_file=CONFIG,
+                         ready="sim_bridge ready", timeout=60.0)
+        listener = Listener(domain, reliable, respond)
+        try:
+            time.sleep(1.0)
+            return listener.window(seconds)
+        finally:
+            listener.close()
+
+
+def report_periods(label: str, arrivals: np.ndarray, stamps: np.ndarray, seconds: float) -> None:
+    periods = np.diff(arrivals) * 1e3
+    missing = int(round((stamps[-1] - stamps[0]) / 1e6)) + 1 - len(stamps)
+    print(f"{label}: {len(arrivals) / seconds:7.1f} Hz received; sim ran at "
+          f"{(stamps[-1] - stamps[0]) * 1e-9 / seconds:.3f} x wall; period ms p50 "
+          f"{np.percentile(periods, 50):.3f} p99 {np.percentile(periods, 99):.3f} max "
+          f"{periods.max():.2f}; stamps not received {missing}")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seconds", type=float, default=5.0)
+    args = parser.parse_args()
+    s = args.seconds
+    print(f"load average before: {os.getloadavg()}, cores {os.cpu_count()}")
+    print(f"SimCore physics, planar locks + 74 N: {physics_rate(s, True):8.0f} steps/s")
+    print(f"SimCore physics, 7 joints free + 74 N: {physics_rate(s, False):8.0f} steps/s")
+    arr, st = run_bridge({"real_time_factor": 0.0}, s)
+    print(f"sim_bridge rtf 0 (free running, 1 reliable subscriber): "
+          f"{(st[-1] - st[0]) * 1e-9 / s * 1e3:8.0f} steps/s, {len(arr) / s:.0f} msgs/s received")
+    arr, st = run_bridge({"real_time_factor": 0.0, "lockstep": True}, s, respond=True)
+    print(f"sim_bridge lockstep (Python responder in the loop): "
+          f"{(st[-1] - st[0]) * 1e-9 / s * 1e3:8.0f} steps/s")
+    for reliable in (True, False):
+        arr, st = run_bridge({"real_time_factor": 1.0}, s, reliable=reliable)
+        report_periods(f"sim_bridge rtf 1.0, joint_states, {'reliable' if reliable else 'sensor-data'}"
+                       f" reader", arr, st, s)
+    print(f"load average after: {os.getloadavg()}")
+
+
+if __name__ == "__main__":
+    sys.exit(main())

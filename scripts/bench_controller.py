@@ -1,0 +1,210 @@
+#!/usr/bin/env python3
+"""Benchmark of the nullspace_controller's 1 kHz loop against the bridge, with a bare-timer baseline.
+
+Usage (after scripts/setup.sh; takes about 6 x --duration plus start-up):
+    source scripts/env.sh && python scripts/bench_controller.py [--duration 30] [--phases ...]
+
+Every phase runs next to the PyBullet bridge at real_time_factor 1.0 (1 kHz physics, joint_states
+at 1 kHz) on a private loopback DDS domain, for --duration seconds:
+  baseline      a bare rclpy 1 kHz timer (SingleThreadedExecutor, empty callback)
+  planar        the controller, P1's planar set-up (3 active joints, task x, y), loop_mode wall
+  planar_timer  the same controller driven by an rclpy timer instead (loop_mode timer)
+  planar_rt     planar with realtime_priority 50 (SCHED_FIFO for the loop thread only)
+  7dof          the controller with all 7 joints active and the full 6-D task, loop_mode wall
+  7dof_rt       7dof with realtime_priority 50
+Figures per phase: mean command rate (cycles / elapsed), period p50/p99/max, cycle compute time
+p50/p99 (the controller's own cumulative histograms from /diagnostics; the baseline's from the
+timer callback), and the command rate seen by a subscriber in this process (lossy best-effort
+Python subscriber: a lower bound). Targets (issue 5): mean rate within 0.2% of 1 kHz, period p99
+no worse than the bare timer, compute p99 <= 200 us for 7-DoF.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import sys
+import time
+
+from nullspace_stiffness_controller.process_graph import ProcessGraph
+
+BASELINE = r"""
+import signal, sys, time, rclpy
+from rclpy.executors import SingleThreadedExecutor, ExternalShutdownException
+from nullspace_stiffness_controller.loop_stats import LoopStats
+rclpy.init()
+node = rclpy.create_node("bare_timer")
+stats = LoopStats()
+def tick():
+    t = time.monotonic()
+    stats.record(t, time.monotonic() - t)
+node.create_timer(1e-3, tick)
+ex = SingleThreadedExecutor(); ex.add_node(node)
+print("bare timer ready", flush=True)
+try:
+    ex.spin()
+except (KeyboardInterrupt, ExternalShutdownException):
+    pass
+s = stats.summary()
+print(f"RESULT {s.count} {s.rate} {s.period_p50} {s.period_p99} {s.period_max} "
+      f"{s.compute_p50} {s.compute_p99} {s.compute_max}", flush=True)
+"""
+
+PHASES = ["baseline", "planar_timer", "planar", "planar_rt", "7dof", "7dof_rt"]
+Q7 = [0.3, 0.6, 0.2, -1.2, 0.3, 0.9, 0.1]   # rad, a non-singular 7-DoF start inside the limits
+
+
+def share(pkg: str) -> str:
+    from ament_index_python.packages import get_package_share_directory
+    return get_package_share_directory(pkg)
+
+
+def start_bridge(g: ProcessGraph, seven: bool):
+    if seven:
+        return g.start_node("robot_sim_bridge", "sim_bridge", ready="sim_bridge ready",
+                            params={"real_time_factor": 1.0, "initial_positions": Q7}, timeout=60)
+    return g.start_node("robot_sim_bridge", "sim_bridge", ready="sim_bridge ready", timeout=60,
+                        params_file=f"{share('robot_sim_bridge')}/config/sia10f_planar.yaml",
+                        params={"real_time_factor": 1.0})
+
+
+def controller_params(phase: str) -> tuple[dict, str | None]:
+    cfg = f"{share('nullspace_stiffness_controller')}/config/sia10f_planar.yaml"
+    rt = {"realtime_priority": 50} if phase.endswith("_rt") else {}
+    if phase.startswith("7dof"):
+        return ({"active_joints": ["joint_s", "joint_l", "joint_e", "joint_u", "joint_r",
+                                   "joint_b", "joint_t"],
+                 # 'y' quoted: process_graph writes -p values as YAML and a bare y is a boolean
+                 "task_axes": ["x", "'y'", "z", "rx", "ry", "rz"],
+                 "joint_stiffness_model": [4.92e4, 4.92e4, 1.84e4, 1.84e4, 5.5e3, 5.5e3, 5.5e3],
+                 "desired_stiffness": [1e5, 1e5, 1e5, 1e4, 1e4, 1e4],
+                 "stiffness_model": "compliance", "loop_mode": "wall"} | rt, None)
+    return {"loop_mode": "timer" if phase == "planar_timer" else "wall"} | rt, cfg
+
+
+class Listener:
+    """Counts joint_commands and keeps the last /diagnostics, in this process."""
+
+    def __init__(self, domain_id: int):
+        import threading
+
+        import rclpy
+        from diagnostic_msgs.msg import DiagnosticArray
+        from rclpy.executors import SingleThreadedExecutor
+        from rclpy.qos import QoSProfile, ReliabilityPolicy
+        from sensor_msgs.msg import JointState
+
+        os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+        self.ctx = rclpy.Context()
+        rclpy.init(context=self.ctx, domain_id=domain_id)
+        self.node = rclpy.create_node("bench_listener", context=self.ctx)
+        self.count, self.diag = 0, None
+        self.node.create_subscription(JointState, "joint_commands", self._cmd,
+                                      QoSProfile(depth=100,
+                                                 reliability=ReliabilityPolicy.BEST_EFFORT))
+        self.node.create_subscription(DiagnosticArray, "/diagnostics",
+                                      lambda m: setattr(self, "diag", m), 10)
+        self.ex = SingleThreadedExecutor(context=self.ctx)
+        self.ex.add_node(self.node)
+        self.thread = threading.Thread(target=self._spin, daemon=True)
+        self.thread.start()
+
+    def _cmd(self, _msg):
+        self.count += 1
+
+    def _spin(self):
+        while self.ctx.ok():
+            try:
+                self.ex.spin_once(timeout_sec=0.1)
+            except Exception:  # noqa: BLE001 - shutting down
+                break
+
+    def close(self):
+        import rclpy
+        self.ex.shutdown(timeout_sec=1.0)
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.ctx)
+
+
+def run_baseline(duration: float, log_dir) -> dict:
+    with ProcessGraph(log_dir=log_dir) as g:
+        start_bridge(g, seven=False)
+        proc = g.start_python("bare_timer", BASELINE, ready="bare timer ready")
+        time.sleep(duration)
+        proc.stop()
+        vals = [float(v) for v in re.search(r"RESULT (.*)", proc.log_path.read_text()).group(1)
+                .split()]
+    keys = ("count", "rate", "period_p50", "period_p99", "period_max", "compute_p50",
+            "compute_p99", "compute_max")
+    return dict(zip(keys, vals)) | {"received": float("nan")}
+
+
+def run_controller(phase: str, duration: float, log_dir) -> dict:
+    params, cfg = controller_params(phase)
+    with ProcessGraph(log_dir=log_dir) as g:
+        start_bridge(g, seven=phase.startswith("7dof"))
+        ctl = g.start_node("nullspace_stiffness_controller", "nullspace_controller",
+                           params=params, params_file=cfg, ready="nullspace_controller ready",
+                           timeout=60)
+        ctl.wait_for("started at", 60)
+        lis = Listener(g.domain_id)
+        time.sleep(2.0)                      # discovery settles; diagnostics are cumulative
+        c0, t0 = lis.count, time.monotonic()
+        d0 = wait_diag(lis)
+        time.sleep(duration)
+        d1 = wait_diag(lis, after=d0)
+        received = (lis.count - c0) / (time.monotonic() - t0)
+        lis.close()
+    f0, f1 = diag_values(d0), diag_values(d1)
+    us = 1e-6
+    return {"count": f1["cycles"] - f0["cycles"], "rate": f1["loop_rate_mean_hz"],
+            "period_p50": f1["period_p50_us"] * us, "period_p99": f1["period_p99_us"] * us,
+            "period_max": f1["period_max_us"] * us, "compute_p50": f1["compute_p50_us"] * us,
+            "compute_p99": f1["compute_p99_us"] * us, "compute_max": f1["compute_max_us"] * us,
+            "received": received, "overruns": f1["overruns"], "status": f1["status"]}
+
+
+def wait_diag(lis: Listener, after=None, timeout: float = 10.0):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if lis.diag is not None and lis.diag is not after:
+            return lis.diag
+        time.sleep(0.05)
+    raise TimeoutError("no /diagnostics from the controller")
+
+
+def diag_values(d) -> dict:
+    out = {}
+    for kv in d.status[0].values:
+        try:
+            out[kv.key] = float(kv.value)
+        except ValueError:
+            out[kv.key] = kv.value
+    return out
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    ap.add_argument("--duration", type=float, default=30.0, help="seconds per phase (>= 30)")
+    ap.add_argument("--phases", nargs="+", default=PHASES, choices=PHASES)
+    ap.add_argument("--log-dir", default=None)
+    args = ap.parse_args()
+    results = {}
+    for phase in args.phases:
+        print(f"[bench] {phase}: {args.duration:.0f} s ...", flush=True)
+        results[phase] = (run_baseline(args.duration, args.log_dir) if phase == "baseline"
+                          else run_controller(phase, args.duration, args.log_dir))
+    print(f"\nnullspace_controller benchmark, {args.duration:.0f} s per phase, next to sim_bridge "
+          f"at real_time_factor 1.0 ({os.cpu_count()} cores, load {os.getloadavg()[0]:.2f})")
+    print(f"{'phase':<13} {'rate Hz':>9} {'err %':>6} {'period p50/p99/max us':>22} "
+          f"{'compute p50/p99 us':>19} {'received Hz':>11}")
+    for phase, r in results.items():
+        err = 100.0 * (r["rate"] - 1000.0) / 1000.0
+        print(f"{phase:<13} {r['rate']:9.2f} {err:6.2f} "
+              f"{r['period_p50'] * 1e6:6.0f}/{r['period_p99'] * 1e6:6.0f}/{r['period_max'] * 1e6:7.0f} "
+              f"{r['compute_p50'] * 1e6:9.1f}/{r['compute_p99'] * 1e6:7.1f} {r['received']:11.1f}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

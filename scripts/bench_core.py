@@ -1,0 +1,164 @@
+#!/usr/bin/env python3
+"""Cost of one full null-space controller step, ours vs a naive baseline, measured in the same run.
+
+    scripts/bench_core.py [--steps 10000] [--objective offdiag|stiffness_error] [--json FILE]
+
+One step = J (Pinocchio), J+, P applied to grad u, grad u, the hard-limit scaling (13), the
+closed-loop primary task and (ours) the curvature compensation: NullspaceStep.step().
+Naive baseline = the same step written the obvious way: numpy.linalg.pinv, P = I - J+ J formed,
+grad u by central differences (2n extra Jacobians, u evaluated from each).
+Robots: P1's planar 3-DoF (task x, y), the full 7-DoF SIA10F with task (x, y, z) and with the full
+6-D pose. The two implementations are timed ALTERNATELY at the same q (so machine load hits both
+alike) along a real null-space trajectory; p50/p99 in microseconds are printed, plus the largest
+difference between their null-space steps as a correctness check. Timing only: never asserted.
+"""
+from __future__ import annotations
+
+import argparse
+import gc
+import json
+import os
+import platform
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+try:
+    from nullspace_stiffness_controller.core import p1
+except ImportError:  # not in the overlay: use the source tree
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "ros2_ws" / "src" / "nullspace_stiffness_controller"))
+    from nullspace_stiffness_controller.core import p1
+from nullspace_stiffness_controller.core.objectives import make_objective
+from nullspace_stiffness_controller.core.projector import NullspaceStep
+from nullspace_stiffness_controller.core.robot_model import RobotModel
+
+K_Q_7 = np.diag([4.92e4, 4.0e4, 2.0e4, 1.84e4, 1.0e4, 5.5e3, 3.0e3])  # N*m/rad, illustrative
+Q0_7 = np.array([0.3, 0.5, -0.4, -1.2, 0.3, 0.8, 0.1])
+
+
+class NaiveStep:
+    """The baseline: numpy pinv, explicit P, central-difference gradient (h = 1e-6 rad)."""
+
+    def __init__(self, model: RobotModel, objective, dq_n_max: float, primary_gain: float = 1.0):
+        self.model, self.objective = model, objective
+        self.dq_n_max, self.primary_gain = dq_n_max, primary_gain
+        self.h = 1e-6
+
+    def _u(self, q):
+        return self.objective.value_from_jacobian(self.model.jacobian(q))
+
+    def step(self, q, x_d):
+        model = self.model
+        J = model.jacobian(q)
+        Jp = np.linalg.pinv(J)
+        P = np.eye(model.n) - Jp @ J
+        dq_p = Jp @ (self.primary_gain * model.task_error(q, x_d))
+        grad = np.empty(model.n)
+        for k in range(model.n):
+            e = np.zeros(model.n)
+            e[k] = self.h
+            grad[k] = (self._u(q + e) - self._u(q - e)) / (2 * self.h)
+        d = P @ grad
+        norm = np.linalg.norm(d)
+        dq_n = -d * (self.dq_n_max / norm) if norm > 0 else np.zeros(model.n)
+        return dq_p + dq_n, dq_n
+
+
+def _pct(ts_ns: np.ndarray) -> dict:
+    us = ts_ns / 1e3
+    return {"p50_us": float(np.percentile(us, 50)), "p99_us": float(np.percentile(us, 99)),
+            "mean_us": float(us.mean())}
+
+
+def bench(name: str, model: RobotModel, K_xd, K_q, q0, steps: int, objective: str) -> dict:
+    obj = make_objective(objective, model, K_xd, K_q)
+    fast = NullspaceStep(model, obj, scaling="hard_limit", dq_n_max=0.002)
+    naive = NaiveStep(model, obj, dq_n_max=0.002)
+    q = np.array(q0, dtype=float)
+    x_d = model.fk(q)
+    t_fast = np.empty((steps, 2), dtype=np.int64)   # [wall, thread CPU] ns
+    t_naive = np.empty((steps, 2), dtype=np.int64)
+    worst_diff = 0.0
+    wall, cpu = time.perf_counter_ns, time.thread_time_ns
+    for _ in range(200):  # warm-up
+        fast.step(q, x_d)
+        naive.step(q, x_d)
+    gc.disable()
+    try:
+        for i in range(steps):
+            c0, t0 = cpu(), wall()
+            r = fast.step(q, x_d)
+            t1, c1 = wall(), cpu()
+            _, dq_n_naive = naive.step(q, x_d)
+            t2, c2 = wall(), cpu()
+            t_fast[i] = (t1 - t0, c1 - c0)
+            t_naive[i] = (t2 - t1, c2 - c1)
+            worst_diff = max(worst_diff, float(np.abs(r.dq_n - dq_n_naive).max()))
+            q = q + r.dq
+            if i % 500 == 499:  # restart the walk so it does not settle at the optimum
+                q = np.array(q0, dtype=float)
+    finally:
+        gc.enable()
+    f, nv = _pct(t_fast[:, 0]), _pct(t_naive[:, 0])
+    fc, nc = _pct(t_fast[:, 1]), _pct(t_naive[:, 1])
+    return {"name": name, "n": model.n, "m": model.m, "steps": steps, "objective": objective,
+            "ours": f, "naive": nv, "ours_cpu": fc, "naive_cpu": nc,
+            "speedup_p50": nv["p50_us"] / f["p50_us"], "speedup_p99": nv["p99_us"] / f["p99_us"],
+            "speedup_cpu_p50": nc["p50_us"] / fc["p50_us"],
+            "max_abs_dq_n_difference_rad": worst_diff}
+
+
+def _print_row(name: str, a: dict, b: dict, extra: str = "") -> None:
+    print(f"{name:34s} {a['p50_us']:8.1f} {a['p99_us']:8.1f} {b['p50_us']:9.1f} {b['p99_us']:9.1f} "
+          f"{b['p50_us'] / a['p50_us']:6.1f} {b['p99_us'] / a['p99_us']:6.1f} {extra}")
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--steps", type=int, default=10000)
+    ap.add_argument("--objective", choices=("offdiag", "stiffness_error"), default="offdiag")
+    ap.add_argument("--json", type=Path)
+    a = ap.parse_args(argv)
+    if a.steps < 1:
+        ap.error("--steps must be >= 1")
+    setups = [
+        ("planar 3-DoF, task xy", p1.planar_model(), p1.K_XD_P1, p1.K_Q_P1, p1.CASES[1].q_in),
+        ("SIA10F 7-DoF, task xyz", RobotModel.from_urdf(task_axes=("x", "y", "z")),
+         np.diag([1e5, 1e5, 1e5]), K_Q_7, Q0_7),
+        ("SIA10F 7-DoF, task 6-D", RobotModel.from_urdf(task_axes=("x", "y", "z", "rx", "ry", "rz")),
+         np.diag([1e5, 1e5, 1e5, 1e3, 1e3, 1e3]), K_Q_7, Q0_7),
+    ]
+    print(f"one controller step (J, J+, P, grad u, hard-limit scaling), objective {a.objective}, "
+          f"{a.steps} steps each, timed alternately; python {platform.python_version()}, "
+          f"numpy {np.__version__}")
+    print("wall = time.perf_counter (what a control loop sees, includes preemption by other processes);"
+          " cpu = time.thread_time (this thread's CPU time only). All in microseconds.")
+    print(f"{'setup':34s} {'ours p50':>8s} {'ours p99':>8s} {'naive p50':>9s} {'naive p99':>9s} "
+          f"{'x p50':>6s} {'x p99':>6s} max|ddq_N| [rad]")
+    results = []
+    for name, model, K_xd, K_q, q0 in setups:
+        r = bench(name, model, K_xd, K_q, q0, a.steps, a.objective)
+        results.append(r)
+        _print_row(name + " (wall)", r["ours"], r["naive"], f"{r['max_abs_dq_n_difference_rad']:.1e}")
+        _print_row(name + " (cpu)", r["ours_cpu"], r["naive_cpu"])
+    seven = next(r for r in results if r["name"].startswith("SIA10F 7-DoF, task xyz"))
+    for label, key, nkey in (("wall", "ours", "naive"), ("cpu", "ours_cpu", "naive_cpu")):
+        p99 = seven[key]["p99_us"]
+        ratio = seven[nkey]["p50_us"] / seven[key]["p50_us"]
+        ok = p99 <= 50.0 and ratio >= 4.0
+        print(f"target (7-DoF xyz: p99 <= 50 us, >= 4x faster than naive at p50), {label}: "
+              f"{'met' if ok else 'NOT met'} (p99 {p99:.1f} us, {ratio:.1f}x)")
+    try:
+        load = " ".join(f"{v:.2f}" for v in os.getloadavg())
+        print(f"load average after the run: {load} ({os.cpu_count()} cores, shared)")
+    except OSError:
+        pass
+    if a.json:
+        a.json.write_text(json.dumps(results, indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

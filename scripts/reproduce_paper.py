@@ -1,0 +1,120 @@
+#!/usr/bin/env python3
+"""Reproduce P1's simulation (Lukic & Petrovic 2019, Table I, Figs 9-11) with the core library.
+
+    scripts/reproduce_paper.py --case {1,2} [--model paper|compliance]
+        [--objective offdiag|stiffness_error] [--iterations 200] [--json FILE] [--plots DIR]
+
+Prints a side-by-side table with the paper's CASE#1 numbers (stiffness in N/mm, labelled, for
+comparison only; everything computed and written is SI), then the same case run with the other
+objective beside it (closeness to K_xd, worst collinearity angle over all force directions) and
+the tool drift of P1's pure Euler integration. --json writes the issue's keys in SI units;
+--plots writes PNGs like P1's Figs 9-11. Run inside the project environment
+(`source scripts/env.sh`), or from the checkout (the source tree is found as a fallback).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+try:
+    from nullspace_stiffness_controller.core import p1
+except ImportError:  # not in the overlay: use the source tree
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "ros2_ws" / "src" / "nullspace_stiffness_controller"))
+    from nullspace_stiffness_controller.core import p1
+from nullspace_stiffness_controller.core.simulate import paper_errors, run_p1, to_json
+
+N_MM = 1e-3  # N/m -> N/mm
+
+
+def _mat(K) -> str:
+    K = np.asarray(K) * N_MM
+    return f"[[{K[0, 0]:8.2f}, {K[0, 1]:8.2f}], [{K[1, 0]:8.2f}, {K[1, 1]:8.2f}]]"
+
+
+def _phi(d) -> str:
+    return "-" if d is None else f"{d['exc1']:6.1f} / {d['exc2']:6.1f}"
+
+
+def print_paper_table(r: dict) -> None:
+    """Our run beside P1's published CASE#1 numbers."""
+    P = p1.PAPER_CASE1
+    show_paper = r["case"] == 1
+    print(f"\nP1 CASE#{r['case']}  model={r['model']}  objective={r['objective']}  "
+          f"(K_x in N/mm for comparison; iterations of 0.01 rad null-space steps)")
+    print(f"{'quantity':34s} {'ours':44s} {'paper' if show_paper else ''}")
+    rows = [
+        ("K_x at q_in [N/mm]", _mat(r["K_x_in"]), _mat(P["K_x_in"])),
+        ("k_x12 zero-crossing iteration", str(r["offdiag_zero_crossing_iteration"]), str(P["crossing_iteration"])),
+        ("K_x at crossing [N/mm]", "-" if r["K_x_at_crossing"] is None else _mat(r["K_x_at_crossing"]),
+         _mat(P["K_x_crossing"])),
+        ("steady-state iteration", str(r["steady_iteration"]), str(P["steady_iteration"])),
+        ("K_x at halt (paper: steady) [N/mm]", _mat(r["K_x_halt"]), _mat(P["K_x_steady"])),
+        ("phi at q_in, Exc.#1 / #2 [deg]", _phi(r["phi_deg"]["in"]), _phi(P["phi_deg"]["in"])),
+        ("phi at crossing [deg]", _phi(r["phi_deg"]["crossing"]), "-"),
+        ("phi at halt (paper: steady) [deg]", _phi(r["phi_deg"]["halt"]), _phi(P["phi_deg"]["steady"])),
+        ("max TCP drift [m]", f"{r['max_tcp_drift_m']:.3e}", "0 (stated)"),
+    ]
+    for name, ours, paper in rows:
+        print(f"{name:34s} {ours:44s} {paper if show_paper else ''}")
+    print(f"q_in = {np.round(r['q_in'], 4).tolist()} rad, q_halt = {np.round(r['q_halt'], 4).tolist()} rad")
+    if show_paper and r["model"] == "paper":
+        e = paper_errors(r)
+        print("differences from the paper: " + ", ".join(
+            f"{k} {v:+.3f}" if isinstance(v, float) else f"{k} {v:+d}" for k, v in e.items()))
+        print("  (matrices: largest entry-wise difference / largest paper entry; angles in deg)")
+
+
+def print_objective_comparison(case: int, model: str, iterations: int, runs: dict) -> None:
+    print(f"\nObjectives side by side (CASE#{case}, K_x by the '{model}' model, {iterations} iterations)")
+    print(f"{'objective':16s} {'K_x halt [N/mm]':42s} {'d_AI(K_x,K_xd)':>14s} {'relF':>6s} "
+          f"{'worst|phi| in/halt [deg]':>26s} {'phi halt #1/#2':>16s}")
+    for name, r in runs.items():
+        t = r["trace"]
+        print(f"{name:16s} {_mat(r['K_x_halt']):42s} {t['distance_to_K_xd']['halt']:14.3f} "
+              f"{t['relative_frobenius_to_K_xd']['halt']:6.3f} "
+              f"{t['worst_phi_deg']['in']:12.1f} / {t['worst_phi_deg']['halt']:5.1f}      "
+              f"{_phi(r['phi_deg']['halt']):>16s}")
+    print("  d_AI = ||log(K_xd^-1/2 K_x K_xd^-1/2)||_F (0 = K_xd reached); relF = ||K_x - K_xd||_F/||K_xd||_F;"
+          " worst|phi| = max over all force directions")
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--case", type=int, choices=(1, 2), default=1)
+    ap.add_argument("--model", choices=("paper", "compliance"), default="paper")
+    ap.add_argument("--objective", choices=("offdiag", "stiffness_error"), default="offdiag")
+    ap.add_argument("--iterations", type=int, default=200)
+    ap.add_argument("--json", type=Path, help="write the run's results (SI) to this file")
+    ap.add_argument("--plots", type=Path, help="write PNG figures into this directory")
+    a = ap.parse_args(argv)
+    if a.iterations < 1:
+        ap.error("--iterations must be >= 1")
+
+    runs = {name: run_p1(a.case, model=a.model, objective=name, iterations=a.iterations)
+            for name in ("offdiag", "stiffness_error")}
+    r = runs[a.objective]
+    print_paper_table(r)
+    print_objective_comparison(a.case, a.model, a.iterations, runs)
+    euler = run_p1(a.case, model=a.model, objective=a.objective, iterations=a.iterations,
+                   primary_gain=0.0, curvature_compensation=False)
+    print(f"\nTCP drift over the run: closed loop + curvature compensation {r['max_tcp_drift_m']:.3e} m; "
+          f"P1's pure Euler integration (primary_gain=0) {euler['max_tcp_drift_m']:.3e} m "
+          f"(paper: ~1.7e-3 m)")
+    if a.json:
+        a.json.parent.mkdir(parents=True, exist_ok=True)
+        a.json.write_text(json.dumps(to_json(r), indent=2))
+        print(f"wrote {a.json}")
+    if a.plots:
+        from reproduce_plots import write_plots  # noqa: E402  (matplotlib only when asked)
+        for path in write_plots(r, runs, a.plots):
+            print(f"wrote {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    sys.exit(main())

@@ -99,23 +99,29 @@ def run_bridge(params: dict, seconds: float, reliable: bool = True, respond: boo
 
     domain = pick_domain_id(random.SystemRandom().randrange(1 << 30))
     with ProcessGraph(domain_id=domain) as graph:
-        graph.start_node("robot_sim_bridge", "sim_bridge", params=params, params_file=CONFIG,
-                         ready="sim_bridge ready", timeout=60.0)
+        proc = graph.start_node("robot_sim_bridge", "sim_bridge", params=params,
+                                params_file=CONFIG, ready="sim_bridge ready", timeout=60.0)
         listener = Listener(domain, reliable, respond)
         try:
             time.sleep(1.0)
-            return listener.window(seconds)
+            arrivals, stamps = listener.window(seconds)
         finally:
             listener.close()
+        graph.stop()
+        stats = [line for line in proc.log_path.read_text(errors="replace").splitlines()
+                 if "publish period" in line]
+        if params.get("real_time_factor") == 1.0 and stats:
+            print("  bridge's own " + stats[-1].split("; ")[-1])
+        return arrivals, stamps
 
 
 def report_periods(label: str, arrivals: np.ndarray, stamps: np.ndarray, seconds: float) -> None:
     periods = np.diff(arrivals) * 1e3
-    missing = int(round((stamps[-1] - stamps[0]) / 1e6)) + 1 - len(stamps)
-    print(f"{label}: {len(arrivals) / seconds:7.1f} Hz received; sim ran at "
-          f"{(stamps[-1] - stamps[0]) * 1e-9 / seconds:.3f} x wall; period ms p50 "
+    published = int(round((stamps[-1] - stamps[0]) / 1e6)) + 1
+    print(f"{label}: published {published / seconds:7.1f} Hz (from the stamps), received "
+          f"{len(arrivals) / seconds:7.1f} Hz; arrival period ms p50 "
           f"{np.percentile(periods, 50):.3f} p99 {np.percentile(periods, 99):.3f} max "
-          f"{periods.max():.2f}; stamps not received {missing}")
+          f"{periods.max():.2f}")
 
 
 def main() -> None:

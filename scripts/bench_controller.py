@@ -136,7 +136,7 @@ def run_baseline(duration: float, log_dir) -> dict:
                 .split()]
     keys = ("count", "rate", "period_p50", "period_p99", "period_max", "compute_p50",
             "compute_p99", "compute_max")
-    return dict(zip(keys, vals)) | {"received": float("nan")}
+    return dict(zip(keys, vals)) | {"received": float("nan"), "status": "bare timer"}
 
 
 def run_controller(phase: str, duration: float, log_dir) -> dict:
@@ -161,7 +161,8 @@ def run_controller(phase: str, duration: float, log_dir) -> dict:
             "period_p50": f1["period_p50_us"] * us, "period_p99": f1["period_p99_us"] * us,
             "period_max": f1["period_max_us"] * us, "compute_p50": f1["compute_p50_us"] * us,
             "compute_p99": f1["compute_p99_us"] * us, "compute_max": f1["compute_max_us"] * us,
-            "received": received, "overruns": f1["overruns"], "status": f1["status"]}
+            "received": received, "overruns": f1["overruns"],
+            "status": f"{int(f1['status'])} {d1.status[0].message}"}
 
 
 def wait_diag(lis: Listener, after=None, timeout: float = 10.0):
@@ -197,12 +198,13 @@ def main() -> int:
     print(f"\nnullspace_controller benchmark, {args.duration:.0f} s per phase, next to sim_bridge "
           f"at real_time_factor 1.0 ({os.cpu_count()} cores, load {os.getloadavg()[0]:.2f})")
     print(f"{'phase':<13} {'rate Hz':>9} {'err %':>6} {'period p50/p99/max us':>22} "
-          f"{'compute p50/p99 us':>19} {'received Hz':>11}")
+          f"{'compute p50/p99 us':>19} {'received Hz':>11} {'overruns':>8} status")
     for phase, r in results.items():
         err = 100.0 * (r["rate"] - 1000.0) / 1000.0
         print(f"{phase:<13} {r['rate']:9.2f} {err:6.2f} "
               f"{r['period_p50'] * 1e6:6.0f}/{r['period_p99'] * 1e6:6.0f}/{r['period_max'] * 1e6:7.0f} "
-              f"{r['compute_p50'] * 1e6:9.1f}/{r['compute_p99'] * 1e6:7.1f} {r['received']:11.1f}")
+              f"{r['compute_p50'] * 1e6:9.1f}/{r['compute_p99'] * 1e6:7.1f} {r['received']:11.1f} "
+              f"{r.get('overruns', 0):8.0f} {r.get('status', '')}")
     return 0
 
 

@@ -3,8 +3,9 @@
 
     scripts/bench_core.py [--steps 10000] [--objective offdiag|stiffness_error] [--json FILE]
 
-One step = J (Pinocchio), J+, P applied to grad u, grad u, the hard-limit scaling (13), the
-closed-loop primary task and (ours) the curvature compensation: NullspaceStep.step().
+One step = J (Pinocchio), J+, P applied to grad u, grad u, the hard-limit scaling (13) and the
+closed-loop primary task: NullspaceStep.step(), timed with (variant "ours") and without
+("ours_no_curvature") the curvature compensation of dq_P.
 Naive baseline = the same step written the obvious way: numpy.linalg.pinv, P = I - J+ J formed,
 grad u by central differences (2n extra Jacobians, u evaluated from each).
 Robots: P1's planar 3-DoF (task x, y), the full 7-DoF SIA10F with task (x, y, z) and with the full
@@ -69,87 +70,100 @@ class NaiveStep:
 def _pct(ts_ns: np.ndarray) -> dict:
     us = ts_ns / 1e3
     return {"p50_us": float(np.percentile(us, 50)), "p99_us": float(np.percentile(us, 99)),
-            "mean_us": float(us.mean())}
+            "mean_us": float(us.mean()), "min_us": float(us.min())}
 
 
-def bench(name: str, model: RobotModel, K_xd, K_q, q0, steps: int, objective: str) -> dict:
+VARIANTS = ("ours", "ours_no_curvature", "naive")
+
+
+def bench(name: str, model: RobotModel, K_xd, K_q, q0, steps: int, objective: str,
+          dq_n_max: float) -> dict:
+    """Time the three variants alternately at the same q along a null-space walk."""
     obj = make_objective(objective, model, K_xd, K_q)
-    fast = NullspaceStep(model, obj, scaling="hard_limit", dq_n_max=0.002)
-    naive = NaiveStep(model, obj, dq_n_max=0.002)
+    steppers = {
+        "ours": NullspaceStep(model, obj, scaling="hard_limit", dq_n_max=dq_n_max).step,
+        "ours_no_curvature": NullspaceStep(model, obj, scaling="hard_limit", dq_n_max=dq_n_max,
+                                           curvature_compensation=False).step,
+        "naive": NaiveStep(model, obj, dq_n_max=dq_n_max).step,
+    }
     q = np.array(q0, dtype=float)
     x_d = model.fk(q)
-    t_fast = np.empty((steps, 2), dtype=np.int64)   # [wall, thread CPU] ns
-    t_naive = np.empty((steps, 2), dtype=np.int64)
+    times = {v: np.empty((steps, 2), dtype=np.int64) for v in VARIANTS}   # [wall, thread CPU] ns
     worst_diff = 0.0
     wall, cpu = time.perf_counter_ns, time.thread_time_ns
     for _ in range(200):  # warm-up
-        fast.step(q, x_d)
-        naive.step(q, x_d)
+        for f in steppers.values():
+            f(q, x_d)
     gc.disable()
     try:
         for i in range(steps):
-            c0, t0 = cpu(), wall()
-            r = fast.step(q, x_d)
-            t1, c1 = wall(), cpu()
-            _, dq_n_naive = naive.step(q, x_d)
-            t2, c2 = wall(), cpu()
-            t_fast[i] = (t1 - t0, c1 - c0)
-            t_naive[i] = (t2 - t1, c2 - c1)
-            worst_diff = max(worst_diff, float(np.abs(r.dq_n - dq_n_naive).max()))
-            q = q + r.dq
+            out = {}
+            for v, f in steppers.items():
+                c0, t0 = cpu(), wall()
+                out[v] = f(q, x_d)
+                t1, c1 = wall(), cpu()
+                times[v][i] = (t1 - t0, c1 - c0)
+            worst_diff = max(worst_diff, float(np.abs(out["ours"].dq_n - out["naive"][1]).max()))
+            q = q + out["ours"].dq
             if i % 500 == 499:  # restart the walk so it does not settle at the optimum
                 q = np.array(q0, dtype=float)
     finally:
         gc.enable()
-    f, nv = _pct(t_fast[:, 0]), _pct(t_naive[:, 0])
-    fc, nc = _pct(t_fast[:, 1]), _pct(t_naive[:, 1])
-    return {"name": name, "n": model.n, "m": model.m, "steps": steps, "objective": objective,
-            "ours": f, "naive": nv, "ours_cpu": fc, "naive_cpu": nc,
-            "speedup_p50": nv["p50_us"] / f["p50_us"], "speedup_p99": nv["p99_us"] / f["p99_us"],
-            "speedup_cpu_p50": nc["p50_us"] / fc["p50_us"],
-            "max_abs_dq_n_difference_rad": worst_diff}
+    res = {"name": name, "n": model.n, "m": model.m, "steps": steps, "objective": objective,
+           "dq_n_max_rad": dq_n_max, "max_abs_dq_n_difference_rad": worst_diff}
+    for v in VARIANTS:
+        res[v] = {"wall": _pct(times[v][:, 0]), "cpu": _pct(times[v][:, 1])}
+    for v in VARIANTS[:2]:
+        res[f"speedup_{v}"] = {c: res["naive"][c]["p50_us"] / res[v][c]["p50_us"] for c in ("wall", "cpu")}
+    return res
 
 
-def _print_row(name: str, a: dict, b: dict, extra: str = "") -> None:
-    print(f"{name:34s} {a['p50_us']:8.1f} {a['p99_us']:8.1f} {b['p50_us']:9.1f} {b['p99_us']:9.1f} "
-          f"{b['p50_us'] / a['p50_us']:6.1f} {b['p99_us'] / a['p99_us']:6.1f} {extra}")
+def _print(res: dict) -> None:
+    for v in VARIANTS:
+        w, c = res[v]["wall"], res[v]["cpu"]
+        ratio = "" if v == "naive" else (f"{res[f'speedup_{v}']['wall']:5.1f}x "
+                                          f"{res[f'speedup_{v}']['cpu']:5.1f}x")
+        print(f"{res['name']:24s} {v:18s} {w['p50_us']:8.1f} {w['p99_us']:8.1f} {w['min_us']:7.1f} "
+              f"{c['p50_us']:8.1f} {c['p99_us']:8.1f}  {ratio}")
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--steps", type=int, default=10000)
     ap.add_argument("--objective", choices=("offdiag", "stiffness_error"), default="offdiag")
+    ap.add_argument("--dq-n-max", type=float, default=0.002,
+                    help="null-space step per cycle [rad] (0.002 = 2 rad/s at 1 kHz)")
     ap.add_argument("--json", type=Path)
     a = ap.parse_args(argv)
     if a.steps < 1:
         ap.error("--steps must be >= 1")
     setups = [
-        ("planar 3-DoF, task xy", p1.planar_model(), p1.K_XD_P1, p1.K_Q_P1, p1.CASES[1].q_in),
-        ("SIA10F 7-DoF, task xyz", RobotModel.from_urdf(task_axes=("x", "y", "z")),
+        ("planar 3-DoF xy", p1.planar_model(), p1.K_XD_P1, p1.K_Q_P1, p1.CASES[1].q_in),
+        ("SIA10F 7-DoF xyz", RobotModel.from_urdf(task_axes=("x", "y", "z")),
          np.diag([1e5, 1e5, 1e5]), K_Q_7, Q0_7),
-        ("SIA10F 7-DoF, task 6-D", RobotModel.from_urdf(task_axes=("x", "y", "z", "rx", "ry", "rz")),
+        ("SIA10F 7-DoF 6-D", RobotModel.from_urdf(task_axes=("x", "y", "z", "rx", "ry", "rz")),
          np.diag([1e5, 1e5, 1e5, 1e3, 1e3, 1e3]), K_Q_7, Q0_7),
     ]
-    print(f"one controller step (J, J+, P, grad u, hard-limit scaling), objective {a.objective}, "
-          f"{a.steps} steps each, timed alternately; python {platform.python_version()}, "
-          f"numpy {np.__version__}")
+    print(f"one controller step (J, J+, P, grad u, hard-limit scaling, closed-loop primary task), "
+          f"objective {a.objective}, {a.steps} steps per variant, timed alternately; "
+          f"python {platform.python_version()}, numpy {np.__version__}")
     print("wall = time.perf_counter (what a control loop sees, includes preemption by other processes);"
-          " cpu = time.thread_time (this thread's CPU time only). All in microseconds.")
-    print(f"{'setup':34s} {'ours p50':>8s} {'ours p99':>8s} {'naive p50':>9s} {'naive p99':>9s} "
-          f"{'x p50':>6s} {'x p99':>6s} max|ddq_N| [rad]")
+          " cpu = time.thread_time (this thread's CPU time). Microseconds; x = naive p50 / ours p50.")
+    print(f"{'setup':24s} {'variant':18s} {'wall p50':>8s} {'wall p99':>8s} {'min':>7s} "
+          f"{'cpu p50':>8s} {'cpu p99':>8s}  x(wall) x(cpu)")
     results = []
     for name, model, K_xd, K_q, q0 in setups:
-        r = bench(name, model, K_xd, K_q, q0, a.steps, a.objective)
+        r = bench(name, model, K_xd, K_q, q0, a.steps, a.objective, a.dq_n_max)
         results.append(r)
-        _print_row(name + " (wall)", r["ours"], r["naive"], f"{r['max_abs_dq_n_difference_rad']:.1e}")
-        _print_row(name + " (cpu)", r["ours_cpu"], r["naive_cpu"])
-    seven = next(r for r in results if r["name"].startswith("SIA10F 7-DoF, task xyz"))
-    for label, key, nkey in (("wall", "ours", "naive"), ("cpu", "ours_cpu", "naive_cpu")):
-        p99 = seven[key]["p99_us"]
-        ratio = seven[nkey]["p50_us"] / seven[key]["p50_us"]
-        ok = p99 <= 50.0 and ratio >= 4.0
-        print(f"target (7-DoF xyz: p99 <= 50 us, >= 4x faster than naive at p50), {label}: "
-              f"{'met' if ok else 'NOT met'} (p99 {p99:.1f} us, {ratio:.1f}x)")
+        _print(r)
+        print(f"{'':24s} max |dq_N ours - dq_N naive| = {r['max_abs_dq_n_difference_rad']:.1e} rad")
+    seven = next(r for r in results if r["name"].startswith("SIA10F 7-DoF xyz"))
+    for v in VARIANTS[:2]:
+        for c in ("wall", "cpu"):
+            p99, ratio = seven[v][c]["p99_us"], seven[f"speedup_{v}"][c]
+            ok = p99 <= 50.0 and ratio >= 4.0
+            print(f"target 7-DoF xyz (p99 <= 50 us, >= 4x naive at p50), {v}, {c}: "
+                  f"{'met' if ok else 'NOT met'} (p99 {p99:.1f} us, {ratio:.1f}x)")
     try:
         load = " ".join(f"{v:.2f}" for v in os.getloadavg())
         print(f"load average after the run: {load} ({os.cpu_count()} cores, shared)")

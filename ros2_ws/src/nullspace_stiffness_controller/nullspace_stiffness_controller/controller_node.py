@@ -136,9 +136,11 @@ class NullspaceController(Node):
     # ------------------------------------------------------------------ subscriptions
     def _on_joint_states(self, msg: JointState) -> None:
         t = msgs.stamp_seconds(msg.header.stamp)
-        self.rt.on_joint_states(msg.name, msg.position, t, self._now())
-        if self.mode == "joint_states":
+        if self.mode == "joint_states":   # sim time: the message's own stamp is its arrival
+            self.rt.on_joint_states(msg.name, msg.position, t, t)
             self._stamp_cycle(msg.header.stamp, t)
+        else:
+            self.rt.on_joint_states(msg.name, msg.position, t, self._now())
 
     def _on_stiffness(self, msg: StiffnessMatrix) -> None:
         reason = check_axes(msg.axes, self.rt.values["task_axes"])

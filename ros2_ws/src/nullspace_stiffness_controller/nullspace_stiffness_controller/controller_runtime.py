@@ -72,8 +72,9 @@ class ControllerRuntime:
     # ------------------------------------------------------------------ inputs
     def on_joint_states(self, names: Sequence[str], positions: Sequence[float], stamp: float,
                         receipt: float) -> None:
+        """A joint_states message stamped ``stamp``, received at ``receipt`` (s, node clock)."""
         with self.lock:
-            reason = self.watchdog.update(names, positions, stamp, receipt)
+            reason = self.watchdog.update(names, positions, receipt)
             if not reason and self.integrator is None:
                 self._start(stamp)
 

@@ -5,8 +5,10 @@ to monitor and to make sure the robot is still there. The command is held (not a
 - no joint_states has been received yet, or
 - the last one is older than ``max_age`` (s, default 0.05), or
 - the last one lacks an active joint or has a non-finite position for one.
-The age is ``now - stamp`` on the node's clock (wall or /clock sim time, the same clock the bridge
-stamps with); a zero stamp falls back to the receipt time.
+The age is ``now - receipt``: the time since the last complete message ARRIVED, on the node's
+clock. Header stamps are not used for it, because the publisher may stamp in another time base
+(the bridge stamps sim time even at real_time_factor 1 while a real-time controller runs on the
+system clock); under sim time the node passes the message's sim time as its receipt time.
 """
 from __future__ import annotations
 
@@ -32,13 +34,13 @@ class JointStateWatchdog:
         self.active_joints = list(active_joints)
         self.max_age = float(max_age)
         self.positions: dict[str, float] = {}  # latest finite position of every joint seen (rad)
-        self.stamp: float | None = None  # time of the last complete message (s)
+        self.stamp: float | None = None  # receipt time of the last complete message (s)
         self.invalid_reason = ""  # why the last message was refused ('' if it was complete)
         self.count = 0
 
-    def update(self, names: Sequence[str], positions: Sequence[float], stamp: float,
-               receipt: float) -> str:
-        """Record a joint_states message; returns '' if complete, else the reason it is not."""
+    def update(self, names: Sequence[str], positions: Sequence[float], receipt: float) -> str:
+        """Record a joint_states message received at ``receipt`` (s, node clock); returns '' if
+        complete, else the reason it is not."""
         self.count += 1
         if len(positions) != len(names):
             self.invalid_reason = (f"joint_states has {len(names)} names but "
@@ -56,7 +58,7 @@ class JointStateWatchdog:
             self.invalid_reason = "joint_states " + " and ".join(parts)
             return self.invalid_reason
         self.positions.update({n: p for n, p in seen.items() if math.isfinite(p)})
-        self.stamp = stamp if stamp > 0.0 else receipt
+        self.stamp = receipt
         self.invalid_reason = ""
         return ""
 

@@ -13,7 +13,8 @@ import re
 
 import numpy as np
 import pytest
-from geometry_msgs.msg import PoseStamped
+from geometry_msgs.msg import PoseStamped, WrenchStamped
+from std_srvs.srv import SetBool
 from stiffness_msgs.msg import ControllerState, StiffnessMatrix
 
 from nullspace_stiffness_controller.core import limits, p1, simulate
@@ -193,3 +194,67 @@ def test_desired_stiffness_by_parameter_and_by_topic_change_where_the_arm_goes(p
     pub.publish(msg)
     _direction_check(probe, K1, K2, t)
     assert re.search(r"desired stiffness target \[100000.0, 0.0, 0.0, 100000.0\]", ctl.log())
+
+
+def test_external_force_deflects_the_arm_not_the_command(planar):
+    """P1's 74 N weight along x: the measured joints deflect by K_q^-1 J^T F through the joint
+    springs (published as tracking error q_cmd - q_measured), the tool by C_x F, and the command
+    is NOT re-based on the deflected measurement (the deflection is the stiffness being shaped)."""
+    g, probe, ctl, t0, q0 = planar
+    assert probe.call(SetBool, "/enable", SetBool.Request(data=False)).success
+    s0 = probe.wait_for(lambda: (lambda s: s if s and s.status == ControllerState.STATUS_DISABLED
+                                 else None)(probe.latest("controller_state")), 60, "disabled")
+    s0 = wait_sim(probe, stamp(s0) + 0.3)                 # self-motion has stopped and settled
+    q_c = np.array(s0.position_command)
+    pose0 = probe.latest("tcp_pose")
+    F = np.array([74.0, 0.0])
+    pub = probe.publisher("external_wrench", WrenchStamped)
+    probe.wait_for(lambda: pub.get_subscription_count() > 0, 10, "external_wrench subscriber")
+    msg = WrenchStamped()
+    msg.header.frame_id = "base_link"
+    msg.wrench.force.x = float(F[0])
+    pub.publish(msg)
+    s1 = wait_sim(probe, stamp(s0) + 0.8)                 # 0.8 s: the springs have settled
+    pose1 = probe.latest("tcp_pose")
+    model = p1.planar_model()
+    J = model.jacobian(q_c)
+    dq_expected = np.linalg.solve(p1.K_Q_P1, J.T @ F)     # rad, joint-spring deflection
+    dx_expected = J @ dq_expected                          # m, = C_x F (compliance model)
+    assert np.abs(np.array(s1.position_command) - q_c).max() < 1e-9    # command not re-based
+    track = np.array(s1.tracking_error)
+    print(f"tracking error {track} rad, expected {-dq_expected}")
+    np.testing.assert_allclose(track, -dq_expected, rtol=0.03, atol=2e-5)
+    dx = np.array([pose1.pose.position.x - pose0.pose.position.x,
+                   pose1.pose.position.y - pose0.pose.position.y])
+    print(f"tcp displacement {dx * 1e3} mm, C_x F = {dx_expected * 1e3} mm")
+    np.testing.assert_allclose(dx, dx_expected, rtol=0.03, atol=5e-6)
+    msg.wrench.force.x = 0.0
+    pub.publish(msg)
+    assert probe.call(SetBool, "/enable", SetBool.Request(data=True)).success
+
+
+def test_tcp_target_moves_the_tool(planar):
+    """The optional moving primary task: a new tcp_target 2 mm away is where the bridge's tool
+    goes (the primary step J+ (x_d - fk(q_cmd)) per cycle, limited by the joint speed limits)."""
+    g, probe, ctl, t0, q0 = planar
+    s0 = probe.latest("controller_state")
+    target = np.array(s0.tcp_target) + np.array([0.0, 0.002])
+    pub = probe.publisher("tcp_target", PoseStamped)
+    probe.wait_for(lambda: pub.get_subscription_count() > 0, 10, "tcp_target subscriber")
+    msg = PoseStamped()
+    msg.header.frame_id = "base_link"
+    msg.pose.position.x, msg.pose.position.y = float(target[0]), float(target[1])
+    msg.pose.orientation.w = 1.0
+    pub.publish(msg)
+    s1 = probe.wait_for(lambda: (lambda s: s if s and np.allclose(s.tcp_target, target, atol=1e-12)
+                                 else None)(probe.latest("controller_state")), 60, "new target")
+    wait_sim(probe, stamp(s1) + 0.3)
+    pose = probe.latest("tcp_pose")
+    err = np.hypot(pose.pose.position.x - target[0], pose.pose.position.y - target[1])
+    print(f"tool {err * 1e3:.4f} mm from the new target")
+    assert err < 5e-5
+    bad = PoseStamped()
+    bad.header.frame_id = "tool0"
+    pub.publish(bad)
+    probe.wait_for(lambda: (lambda s: s if s and "is not 'base_link'" in s.status_reason
+                            else None)(probe.latest("controller_state")), 60, "rejected target")

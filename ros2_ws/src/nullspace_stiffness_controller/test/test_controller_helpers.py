@@ -18,18 +18,19 @@ ALL = ["joint_s", "joint_l", "joint_e", "joint_u", "joint_r", "joint_b", "joint_
 def test_watchdog_fresh_stale_missing():
     w = JointStateWatchdog(ACTIVE, max_age=0.05)
     assert not w.check(0.0).ok and "no joint_states" in w.check(0.0).reason
-    assert w.update(ALL, [0.1 * i for i in range(7)], stamp=1.0, receipt=1.0) == ""
+    assert w.update(ALL, [0.1 * i for i in range(7)], receipt=1.0) == ""
     assert w.check(1.049).ok
     st = w.check(1.051)
     assert not st.ok and "stale" in st.reason and "51.0 ms" in st.reason
     np.testing.assert_allclose(w.active_positions(), [0.0, 0.3, 0.5])
-    reason = w.update([n for n in ALL if n != "joint_u"], [0.0] * 6, stamp=1.06, receipt=1.06)
+    reason = w.update([n for n in ALL if n != "joint_u"], [0.0] * 6, receipt=1.06)
     assert "missing active joint(s) ['joint_u']" in reason
     assert not w.check(1.06).ok
-    reason = w.update(ALL, [0.0, 0, 0, math.nan, 0, 0, 0], stamp=1.07, receipt=1.07)
+    reason = w.update(ALL, [0.0, 0, 0, math.nan, 0, 0, 0], receipt=1.07)
     assert "non-finite" in reason and not w.check(1.07).ok
-    assert w.update(ALL, [0.0] * 7, stamp=0.0, receipt=1.08) == ""   # zero stamp: receipt time
-    assert w.check(1.1).ok
+    assert "2 positions" in w.update(ALL, [0.0, 0.0], receipt=1.075)
+    assert w.update(ALL, [0.0] * 7, receipt=1.08) == ""
+    assert w.check(1.1).ok and w.check(1.0).ok        # clock skew: age 0, not negative
 
 
 def test_loop_stats_percentiles():

@@ -136,3 +136,14 @@ def test_step_limited_respects_joint_limits(planar):
     r = s.step_limited(q, planar.fk(q), dt=0.001)
     assert np.all(q + r.dq <= planar.upper + 1e-12)
     assert np.all(np.abs(r.dq) <= planar.velocity_limit * 0.001 + 1e-12)
+
+
+def test_step_result_does_not_alias_model_data(planar):
+    s = _stepper(planar)
+    q = p1.CASES[1].q_in
+    r = s.step(q, planar.fk(q))
+    x, J = r.x.copy(), r.J.copy()
+    s.step(q + 0.3, planar.fk(q))
+    planar.fk(np.zeros(3))
+    np.testing.assert_array_equal(r.x, x)
+    np.testing.assert_array_equal(r.J, J)

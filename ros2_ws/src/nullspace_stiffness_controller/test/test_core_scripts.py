@@ -49,6 +49,7 @@ def test_bench_core_smoke(tmp_path):
     res = _run(SCRIPTS / "bench_core.py", "--steps", "200", "--json", out)
     rows = json.loads(out.read_text())
     assert [r["n"] for r in rows] == [3, 7, 7]
+    assert all(set(r["ours"]) == {"wall", "cpu"} for r in rows)
     assert "p99" in res.stdout
     for r in rows:
         # ours and the naive baseline compute the same null-space step

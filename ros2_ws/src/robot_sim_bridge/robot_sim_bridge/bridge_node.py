@@ -272,7 +272,8 @@ def main(args=None) -> None:
             node.loop.stop()
             node.get_logger().info(
                 f"sim_bridge stopped at t = {node.sim.time:.3f} s: re-anchors "
-                f"{node.loop.pacer.re_anchors}, lock-step time-outs {node.loop.gate.timeouts}")
+                f"{node.loop.pacer.re_anchors}, lock-step time-outs {node.loop.gate.timeouts}; "
+                f"{node.loop.period_stats()}")
             node.sim.close()
             node.destroy_node()
         if rclpy.ok():

@@ -7,13 +7,13 @@ commanded position, plus gravity compensation, optional Coulomb friction and bac
 
 with dz the backlash dead zone (total play b_i, rad), tau_f the Coulomb friction (|tau_f| <= f_i,
 N m: sticking when that is enough to stop the joint in the step, sliding otherwise) and tau_g
-the gravity torque of the model. Every locked joint is a position
-source: it gets exactly the torque that makes its acceleration the dead-beat value that puts
-it on its lock angle at the end of the step.
+the gravity torque of the model. Every locked joint is a position source: it gets exactly the
+torque that makes its acceleration the dead-beat value that puts it on its lock angle at the
+end of the step.
 
 Integration is PyBullet's semi-implicit Euler, qd' = qd + dt a, q' = q + dt qd'. The spring
-and the damper are evaluated implicitly (at the end-of-step state, the
-"stable PD" of Tan, Liu & Turk 2011), so a stiff joint on a small inertia (the SIA10F's T
+and the damper are evaluated implicitly (at the end-of-step state, the "stable PD" of Tan,
+Liu & Turk 2011), so a stiff joint on a small inertia (the SIA10F's T
 axis: 2.5e-4 kg m^2 against 5.5e3 N m/rad, omega dt = 4.7) stays stable at dt = 1 ms. At rest
 (qd = 0, a = 0) the torque is exactly k (q_cmd - q) + tau_g: the static stiffness is k.
 
@@ -31,6 +31,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
 
 @dataclass
 class JointParams:

@@ -1,9 +1,9 @@
 """QoS of the bridge's topics (part of the contract, see README).
 
 - State streams (joint_states, tcp_pose, tcp_displacement, applied_wrench, /clock): RELIABLE,
-  KEEP_LAST 10, VOLATILE. A reliable writer matches both reliable and best-effort readers
+  KEEP_LAST 100, VOLATILE. A reliable writer matches both reliable and best-effort readers
   (qos_profile_sensor_data), so recorders and controllers can each pick; KEEP_LAST never blocks
-  the 1 kHz loop.
+  the 1 kHz loop, and 100 samples (0.1 s) let a briefly starved reliable reader catch up.
 - joint_commands: read RELIABLE, KEEP_LAST 10, VOLATILE: a lost command would break the
   lock-step hand-shake (and determinism), so writers must be reliable (rclpy's default).
 - external_wrench: read RELIABLE, KEEP_LAST 10, VOLATILE: a wrench is a one-shot command that
@@ -11,7 +11,7 @@
 """
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-STATE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
+STATE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
                        reliability=ReliabilityPolicy.RELIABLE,
                        durability=DurabilityPolicy.VOLATILE)
 COMMAND_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,

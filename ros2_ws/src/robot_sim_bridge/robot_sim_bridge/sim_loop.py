@@ -12,6 +12,8 @@ Everything that touches the simulation holds ``mutex`` (services, commands, the 
 from __future__ import annotations
 
 import threading
+import time
+from collections import deque
 from dataclasses import dataclass
 from typing import Callable
 
@@ -57,6 +59,18 @@ class SimLoop:
         self._last_command_step = 0
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
+        #: wall time (perf_counter, s) of the last 20000 publishes, for the period statistics
+        self.publish_times: deque[float] = deque(maxlen=20000)
+
+    def period_stats(self) -> str:
+        """'p50 / p99 / max' of the wall-clock publish period (ms) over the recent cycles."""
+        t = np.array(self.publish_times)
+        if t.size < 3:
+            return "no period statistics (fewer than 3 cycles)"
+        p = np.diff(t) * 1e3
+        return (f"publish period over the last {p.size} cycles: p50 {np.percentile(p, 50):.3f} "
+                f"ms, p99 {np.percentile(p, 99):.3f} ms, max {p.max():.3f} ms, mean rate "
+                f"{1e3 / p.mean():.1f} Hz")
 
     @property
     def stamp_ns(self) -> int:
@@ -99,6 +113,7 @@ class SimLoop:
             snap = self.snapshot()
             if self.lockstep:
                 self.gate.expect(snap.stamp_ns)
+            self.publish_times.append(time.perf_counter())
             self.publish(snap)
             if self.lockstep:
                 self.gate.wait(self.lockstep_timeout)

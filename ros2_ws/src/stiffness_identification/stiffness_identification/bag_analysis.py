@@ -10,8 +10,9 @@ the identification from the recorded topics, with the core library and the ident
   ≥ ``min_plateau`` s; the displacement is averaged over the last ``average_fraction`` of each.
 - Identification: plateaus at one configuration (joint spread ≤ ``config_tolerance`` rad) →
   :func:`static_fit.fit_static`, compared with both models at that configuration.
-- Displacement (P1 Figs 12–13): a non-zero-force plateau during null-space motion, offset by the
-  preceding zero-force reading, wavelet-filtered (:mod:`wavelet_filter`), against K(q(t))⁻¹ F.
+- Displacement (P1 Figs 12–13): a non-zero-force plateau during null-space motion, its first
+  ``column_settle`` s (the step response) left out, offset by the preceding zero-force reading,
+  wavelet-filtered (:mod:`wavelet_filter`), against K(q(t))⁻¹ F.
 """
 from __future__ import annotations
 
@@ -36,6 +37,7 @@ class AnalysisOptions:
     min_plateau: float = 0.5           # s
     average_fraction: float = 0.5      # of each plateau, at its end
     config_tolerance: float = 1e-3     # rad
+    column_settle: float = 1.0         # s skipped at the start of a loaded plateau (step response)
     max_model_points: int = 2000       # model evaluations per series (interpolated between)
 
 
@@ -132,6 +134,26 @@ def trajectory(run: RunData, setup: SetUp, predictor: ModelPredictor,
             "crossing_index": int(crossing[0] + 1) if crossing.size else None}
 
 
+def _configuration(run: RunData, setup: SetUp, t0: float, t1: float) -> tuple[float, dict]:
+    """(spread rad, mean angles by name) of the arm over [t0, t1]: the controller's commanded
+    q_cmd for the active joints when recorded (the measured angles also hold the joint-spring
+    deflection under load, which is not a change of configuration), joint_states otherwise."""
+    mean: dict[str, float] = {}
+    spread = 0.0
+    if run.joints is not None:
+        sel = (run.joints.t >= t0) & (run.joints.t <= t1)
+        q = run.joints.q[sel] if np.any(sel) else run.joints.q[-1:]
+        mean = dict(zip(run.joints.names, q.mean(axis=0).tolist()))
+        spread = float(np.ptp(q, axis=0).max())
+    c = run.controller
+    if c is not None and list(c.joint_names) == list(setup.active):
+        sel = (c.t >= t0) & (c.t <= t1)
+        if np.any(sel):
+            spread = float(np.ptp(c.q_cmd[sel], axis=0).max())
+            mean.update(zip(c.joint_names, c.q_cmd[sel].mean(axis=0).tolist()))
+    return spread, mean
+
+
 def find_plateaus(run: RunData, setup: SetUp, options: AnalysisOptions) -> list[ForcePlateau]:
     """Constant-force intervals of applied_wrench, with the displacement samples to average."""
     w, d = run.wrench, run.displacement
@@ -146,11 +168,7 @@ def find_plateaus(run: RunData, setup: SetUp, options: AnalysisOptions) -> list[
             ta = t1 - options.average_fraction * (t1 - t0)
             sel = (d.t >= ta) & (d.t <= t1)
             if np.count_nonzero(sel) >= 2:
-                q = run.joints.q[(run.joints.t >= t0) & (run.joints.t <= t1)] \
-                    if run.joints is not None else np.zeros((1, 1))
-                spread = float(np.ptp(q, axis=0).max()) if len(q) else 0.0
-                q_mean = dict(zip(run.joints.names, q.mean(axis=0).tolist())) \
-                    if run.joints is not None and len(q) else {}
+                spread, q_mean = _configuration(run, setup, t0, t1)
                 out.append(ForcePlateau(t0, t1, force[start:i].mean(axis=0),
                                         d.values[sel][:, cols], spread, q_mean))
         start = i
@@ -209,7 +227,9 @@ def displacement_columns(run: RunData, plateaus: list[ForcePlateau], setup: SetU
             continue
         zeros = [z for z in plateaus[:k] if np.linalg.norm(z.force) <= options.force_tolerance]
         offset = zeros[-1].samples.mean(axis=0) if zeros else np.zeros(len(cols))
-        sel = (run.displacement.t >= p.t0) & (run.displacement.t <= p.t1)
+        sel = (run.displacement.t >= p.t0 + options.column_settle) & (run.displacement.t <= p.t1)
+        if np.count_nonzero(sel) < 20:
+            continue
         t, d = run.displacement.t[sel], run.displacement.values[sel][:, cols] - offset
         rate = (len(t) - 1) / (t[-1] - t[0])
         grid, measured = resample_uniform(t, d, rate)

@@ -146,14 +146,12 @@ def _estimate(t: float, m) -> dict:
 
 def load_run(bag: str | Path) -> RunData:
     """Read every topic the analysis uses from a bag folder (or .mcap file)."""
-    contents = bag_reader.BagContents(bag_reader.mcap_path(bag))
     run = RunData(Path(bag))
-    for _ in bag_reader.scan(bag, topics=[], contents=contents):
-        pass                                           # first pass: topics and metadata only
-    run.topic_of = _pick_topics(contents)
+    everything = bag_reader.inspect(bag)          # first pass: every count, no decoding
+    run.counts = dict(everything.counts)
+    run.truncated = everything.truncated or not everything.finalised
+    run.topic_of = _pick_topics(everything)
     contents, msgs = bag_reader.read_decoded(bag, list(run.topic_of.values()))
-    run.counts = dict(contents.counts)
-    run.truncated = contents.truncated or not contents.finalised
     times = [items[0][0] for items in msgs.values() if items]
     run.start_ns = min(times) if times else 0
     run.duration = (max(items[-1][0] for items in msgs.values() if items) - run.start_ns) / 1e9 \

@@ -61,6 +61,8 @@ class BagPlayer(Node):
         contents = bag_reader.BagContents(bag_reader.mcap_path(bag))
         messages = list(bag_reader.scan(bag, contents=contents))
         self.schedule = playback.schedule(messages, self.options)
+        if clock_rate > 0:   # /clock is generated from the bag time: drop a recorded one
+            self.schedule = [s for s in self.schedule if s.topic != "/clock"]
         self.publishers_ = {}
         for topic in sorted({s.message.topic for s in self.schedule}):
             out = self.options.output_topic(topic)

@@ -63,6 +63,33 @@ def _controller_section(run: RunData, setup, predictor, options, out: Path, repo
     return named
 
 
+def _plateau_sections(run: RunData, setup, predictor, options, out: Path, report: dict,
+                      named: dict) -> None:
+    """Identification and measured-vs-model displacement from the constant-force plateaus."""
+    plateaus = ba.find_plateaus(run, setup, options)
+    report["plateaus"] = [{"t": [p.t0, p.t1], "force": p.force, "q_spread": p.q_spread,
+                           "mean_displacement": p.samples.mean(axis=0)} for p in plateaus]
+    ident = ba.identify(plateaus, setup, predictor if run.joints else None, options)
+    report["identification"] = ident
+    if ident.get("valid"):
+        named["identified"] = np.array(ident["K"])
+    if run.joints is None:
+        return
+    columns = ba.displacement_columns(run, plateaus, setup, predictor, options)
+    report["displacement"] = [
+        {"force": c.result.force, "t": [c.result.t[0], c.result.t[-1]],
+         "wavelet_level": c.result.level_used,
+         **{f"{k}_rms_m": v.rms_deviation for k, v in c.result.comparisons.items()},
+         **{f"{k}_max_m": v.max_deviation for k, v in c.result.comparisons.items()}}
+        for c in columns]
+    if columns:
+        report["figures"].append(figs.displacement(columns, setup.axes,
+                                                   out / "displacement.png").name)
+    else:
+        report["missing"]["displacement"] = ("no loaded plateau with null-space motion: "
+                                             "measured vs model displacement not plotted")
+
+
 def analyze(bag: str | Path, out: str | Path, options: ba.AnalysisOptions = ba.AnalysisOptions()
             ) -> dict:
     """Run every analysis the bag allows; write the report and figures into ``out``."""
@@ -83,27 +110,7 @@ def analyze(bag: str | Path, out: str | Path, options: ba.AnalysisOptions = ba.A
     if run.controller is not None:
         named = _controller_section(run, setup, predictor, options, out, report)
     if run.wrench is not None and run.displacement is not None:
-        plateaus = ba.find_plateaus(run, setup, options)
-        report["plateaus"] = [{"t": [p.t0, p.t1], "force": p.force, "q_spread": p.q_spread,
-                               "mean_displacement": p.samples.mean(axis=0)} for p in plateaus]
-        ident = ba.identify(plateaus, setup, predictor if run.joints else None, options)
-        report["identification"] = ident
-        if ident.get("valid"):
-            named["identified"] = np.array(ident["K"])
-        if run.joints is not None:
-            columns = ba.displacement_columns(run, plateaus, setup, predictor, options)
-            report["displacement"] = [
-                {"force": c.result.force, "t": [c.result.t[0], c.result.t[-1]],
-                 "wavelet_level": c.result.level_used,
-                 **{f"{k}_rms_m": v.rms_deviation for k, v in c.result.comparisons.items()},
-                 **{f"{k}_max_m": v.max_deviation for k, v in c.result.comparisons.items()}}
-                for c in columns]
-            if columns:
-                report["figures"].append(figs.displacement(columns, setup.axes,
-                                                           out / "displacement.png").name)
-            else:
-                report["missing"]["displacement"] = ("no loaded plateau with null-space motion: "
-                                                     "measured vs model displacement not plotted")
+        _plateau_sections(run, setup, predictor, options, out, report, named)
     if run.estimates:
         report["estimates"] = run.estimates
     if named:

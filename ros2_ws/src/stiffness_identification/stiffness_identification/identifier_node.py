@@ -8,8 +8,12 @@ Three methods (maths in static_fit, column/wavelet_filter, online_rls; procedure
 3. services ``online/start`` / ``online/stop`` (std_srvs/Trigger): a rotating/alternating force
    and RLS with forgetting, K_x(t) published at online_publish_rate (online_rls).
 Every result is published on ``stiffness_estimate``; a refused one has valid=false and a reason.
-Long procedures run in service callbacks of a ReentrantCallbackGroup on a MultiThreadedExecutor,
-so subscriptions keep flowing while they wait on the ROS clock (sim time under use_sim_time).
+Threads: the node itself (parameters, the 1 kHz topics, /clock under use_sim_time, timers,
+publishers) spins on a SingleThreadedExecutor; the services live on a companion node
+``<name>_services`` (same namespace, no parameters) spun by a MultiThreadedExecutor, so a long
+procedure blocks only its service thread while it waits on the ROS clock. (One node on a
+MultiThreadedExecutor was tried first: rclpy's costs several times more CPU per message and dropped
+most samples at sim speed; a coroutine service starves the other callbacks while it is pending.)
 """
 from __future__ import annotations
 
@@ -19,7 +23,7 @@ import numpy as np
 import rclpy
 from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
 from rclpy.callback_groups import ReentrantCallbackGroup
-from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor, SingleThreadedExecutor
 from rclpy.node import Node
 from std_srvs.srv import Trigger
 from stiffness_msgs.msg import StiffnessEstimate
@@ -50,17 +54,21 @@ class StiffnessIdentifier(Node):
         self.axes = list(self.p["task_axes"])
         self.predictor = ModelPredictor(self.p["active_joints"], self.p["joint_stiffness"],
                                         self.axes, self.p["urdf_path"] or None)
-        group = ReentrantCallbackGroup()
         self.rig = BridgeRig(self, self.axes, self.p["active_joints"], self.p["wrench_frame"],
-                             self.p["stale_timeout"], self.p["wrench_rate"], group)
+                             self.p["stale_timeout"], self.p["wrench_rate"], None)
         self.rig.use_commanded = self.p["model_configuration"] == "commanded"
         self.pub = self.create_publisher(StiffnessEstimate, "stiffness_estimate", 10)
         self.busy = threading.Lock()
         self._column_t0: float | None = None
-        self.online = OnlineService(self, group)
-        self.create_service(Identify, "identify", self._on_identify, callback_group=group)
-        self.create_service(Trigger, "column/start", self._on_column_start, callback_group=group)
-        self.create_service(Trigger, "column/stop", self._on_column_stop, callback_group=group)
+        self.online = OnlineService(self)
+
+    def create_services(self, srv_node: Node) -> None:
+        """The services, on the companion node (see the module docstring)."""
+        group = ReentrantCallbackGroup()
+        srv_node.create_service(Identify, "identify", self._on_identify, callback_group=group)
+        srv_node.create_service(Trigger, "column/start", self._on_column_start, callback_group=group)
+        srv_node.create_service(Trigger, "column/stop", self._on_column_stop, callback_group=group)
+        self.online.create_services(srv_node, group)
 
     # --- parameters ----------------------------------------------------------------------------
     def _values(self) -> dict:
@@ -201,10 +209,16 @@ class StiffnessIdentifier(Node):
 
 def main(args=None) -> None:
     rclpy.init(args=args)
-    node = None
+    node = srv_node = srv_exec = None
     try:
         node = StiffnessIdentifier()
-        executor = MultiThreadedExecutor(num_threads=4)
+        srv_node = rclpy.create_node(f"{node.get_name()}_services", namespace=node.get_namespace(),
+                                     use_global_arguments=False, start_parameter_services=False)
+        node.create_services(srv_node)
+        srv_exec = MultiThreadedExecutor(num_threads=3)
+        srv_exec.add_node(srv_node)
+        threading.Thread(target=srv_exec.spin, name="services", daemon=True).start()
+        executor = SingleThreadedExecutor()
         executor.add_node(node)
         node.get_logger().info(f"stiffness_identifier ready: axes {node.axes}, "
                                f"active joints {node.p['active_joints']}")
@@ -212,6 +226,10 @@ def main(args=None) -> None:
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
+        if srv_exec is not None:
+            srv_exec.shutdown(timeout_sec=1.0)
+        if srv_node is not None:
+            srv_node.destroy_node()
         if node is not None:
             node.destroy_node()
         if rclpy.ok():

@@ -41,11 +41,15 @@ class OnlineRun:
         t = np.asarray(t, dtype=float)
         if t.size == 0:
             return 0
-        keep = t > self.last_t
+        t_force = np.asarray(t_force, dtype=float)
+        if t_force.size == 0:
+            return 0
+        # only samples the force stream has reached: a later one would pair with a stale force
+        keep = (t > self.last_t) & (t <= t_force[-1])
         t, dx = t[keep], np.asarray(dx)[keep]
         if t.size == 0:
             return 0
-        f = pair_zoh(t, np.asarray(t_force, dtype=float), forces)
+        f = pair_zoh(t, t_force, forces)
         if f is None:
             return 0
         a = 0.01

@@ -15,14 +15,15 @@ from .results import save_online
 
 
 class OnlineService:
-    def __init__(self, node, group):
+    def __init__(self, node):
         self.node = node
         self.run: OnlineRun | None = None
         self._lock = threading.Lock()   # the timer and online/stop both feed the run
-        node.create_service(Trigger, "online/start", self._on_start, callback_group=group)
-        node.create_service(Trigger, "online/stop", self._on_stop, callback_group=group)
-        self.timer = node.create_timer(1.0 / node.p["online_publish_rate"], self._tick,
-                                       callback_group=group)
+        self.timer = node.create_timer(1.0 / node.p["online_publish_rate"], self._tick)
+
+    def create_services(self, srv_node, group) -> None:
+        srv_node.create_service(Trigger, "online/start", self._on_start, callback_group=group)
+        srv_node.create_service(Trigger, "online/stop", self._on_stop, callback_group=group)
 
     def _pattern(self, t0: float):
         p = self.node.p
@@ -102,7 +103,11 @@ class OnlineService:
             rig.release()
             self.publish_estimate(run)
             if node.p["result_dir"]:
-                save_online(node.p["result_dir"], run.t0, run.history)
+                td, dx = rig.displacement(run.t0, run.last_t)
+                tf, f = rig.applied.between(run.t0 - 0.1, run.last_t)
+                tq, q = rig.configuration(run.t0, run.last_t)
+                save_online(node.p["result_dir"], run.t0, run.history, dict(
+                    displacement_t=td, displacement=dx, force_t=tf, force=f, joints_t=tq, joints=q))
         finally:
             node.busy.release()
         k = run.rls.stiffness

@@ -33,15 +33,16 @@ def summary_column(result: ColumnResult) -> str:
             + f"; phi end {np.degrees(result.phi_measured[-1]):.1f} deg")
 
 
-def save_online(result_dir: str, t0: float, history) -> Path:
+def save_online(result_dir: str, t0: float, history, raw: dict | None = None) -> Path:
     """online_<t0>.npz: t (s), stiffness (n, m, m) N/m (NaN while invalid), model_compliance,
-    model_paper (n, m, m) N/m."""
+    model_paper (n, m, m) N/m; plus the raw series given in ``raw`` (e.g. displacement_t (s),
+    displacement (m), force_t (s), force (N)) for offline analysis."""
     out = Path(result_dir)
     out.mkdir(parents=True, exist_ok=True)
     path = out / f"online_{t0:.3f}.npz"
     t = np.array([h[0] for h in history])
     k = np.array([h[1] for h in history])
-    arrays = dict(t=t, stiffness=k)
+    arrays = dict(t=t, stiffness=k, **(raw or {}))
     if history and history[0][2]:
         for name in history[0][2]:
             arrays[f"model_{name}"] = np.array([h[2][name] for h in history])

@@ -30,6 +30,17 @@ RESOLUTION = 3e-6
 T0_NS = 1_700_000_000 * 10**9
 
 
+def joint_state_cdr(i: int) -> bytes:
+    """CDR bytes of a JointState (index i: stamp 1000 s + i ms, position[0] = i mm-rad),
+    encoded by mcap_ros2 from the installed definition (independent of rclpy)."""
+    enc = serialize_dynamic(TYPES["/joint_states"],
+                            bag_format.message_definition(TYPES["/joint_states"]))
+    return enc[TYPES["/joint_states"]]({
+        "header": {"stamp": {"sec": 1000 + i // 1000, "nanosec": (i % 1000) * 1_000_000},
+                   "frame_id": "base_link"},
+        "name": ["joint_s", "joint_u"], "position": [0.001 * i, -0.5]})
+
+
 def _encoders() -> dict:
     return {t: serialize_dynamic(t, bag_format.message_definition(t))[t] for t in TYPES.values()}
 

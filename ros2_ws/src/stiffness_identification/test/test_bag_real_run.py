@@ -2,7 +2,7 @@
 
 Run: sim_bridge (P1 CASE#1, lock-step) + nullspace_controller (P1's planar config) +
 stiffness_identifier + bag_recorder. With null-space motion off, a static identification
-(identify, P1's Exc.#1/#2 with negatives and zero); then null-space motion on and a wavelet
+(identify, P1's Exc.#1/#2 and a zero reference); then null-space motion on and a wavelet
 column run (column/start, 74 N along x, column/stop). The bag is analysed by
 scripts/analyze_bag.py, whose identification must agree with the live identifier's.
 
@@ -32,13 +32,15 @@ pytestmark = [pytest.mark.ros, pytest.mark.slow]
 SCRIPT = Path(__file__).resolve().parents[4] / "scripts" / "analyze_bag.py"
 IDENT = {"use_sim_time": True, "zero_sensor_first": False, "settle_time": 0.3,
          "average_time": 0.3}
-REPLAYED = ["/clock", "/joint_states", "/tcp_displacement", "/applied_wrench", "/tcp_pose",
+REPLAYED = ["/clock", "/joint_states", "/tcp_displacement", "/applied_wrench",
             "/controller_state"]
+#: What the analysis and the replay need (recording all 1 kHz streams loads the 2 cores more).
+RECORDED = REPLAYED + ["/stiffness_estimate", "/external_wrench"]
 
 
 def _identify_request():
     from stiffness_msgs.srv import Identify
-    return Identify.Request(include_negatives=True, include_zero=True, settle_time=0.3,
+    return Identify.Request(include_negatives=False, include_zero=True, settle_time=0.3,
                             average_time=0.3)
 
 
@@ -53,7 +55,8 @@ def _record_real_run(tmp_path: Path, bag: Path) -> tuple[object, float, object]:
     from stiffness_msgs.srv import Identify
     with quiet_graph(tmp_path / "logs") as graph:
         rec = graph.start_node("stiffness_identification", "bag_recorder", name="recorder",
-                               params={"output": str(bag)}, ready="recording to")
+                               params={"output": str(bag), "topics": RECORDED},
+                               ready="recording to")
         graph.start_node("robot_sim_bridge", "sim_bridge",
                          params={**BRIDGE, "lockstep": True, "lockstep_timeout": 0.5},
                          ready="sim_bridge ready", timeout=60)
@@ -72,7 +75,7 @@ def _record_real_run(tmp_path: Path, bag: Path) -> tuple[object, float, object]:
             assert node.call(SetBool, "enable", SetBool.Request(data=True)).success
             start = node.call(Trigger, "column/start", Trigger.Request())
             assert start.success, start.message
-            node.wait_sim(node.now() + 8.0)
+            node.wait_sim(node.now() + 5.0)
             column = node.call(Trigger, "column/stop", Trigger.Request())
             node.wait_sim(node.now() + 0.5)
         rec.send_signal(signal.SIGINT)

@@ -84,7 +84,9 @@ def _online_series(estimates, t_start):
 def test_online_rls_follows_compliance_model_during_nullspace_motion(tmp_path):
     from stiffness_msgs.msg import StiffnessEstimate
     run = 6.0
-    with bridge_and_identifier(tmp_path, controller={"max_nullspace_speed": SPEED}) as graph, \
+    with bridge_and_identifier(tmp_path, controller={"max_nullspace_speed": SPEED},
+                               ident_extra={"result_dir": str(tmp_path),
+                                            "model_configuration": "commanded"}) as graph, \
             client_node(graph) as c:
         enable(c, False)
         estimates = c.subscribe("stiffness_estimate", StiffnessEstimate)

@@ -14,10 +14,11 @@ task rows (a vector-Jacobian product). With C_j = Jv_j x Wv_j, D_j = Wv_j x a_j,
 
 suffix and prefix sums: O(n) instead of the O(n^2) tensor. Likewise the second derivative of the
 tool motion along a joint step v, h = sum_{k,j} v_k v_j dJ/dq_k[:, j] (so that
-x(q + v) = x(q) + J v + h/2 + O(|v|^3)), with A'_j = v_j a_j, V'_j = v_j Jv_j,
-w_j = sum_{k<=j} A'_k, R_j = sum_{k>j} V'_k:
+x(q + v) = x(q) + J v + h/2 + O(|v|^3)): summing (*) over k and j, with the constant n x n matrix
+K[k, j] = 2 (k < j), 1 (k = j), 0 (k > j) and S = J6 (K o v v^T) J6^T (6 x 6),
 
-    h_lin = sum_j (w_j x V'_j + A'_j x R_j),      h_ang = sum_j w_j x A'_j.
+    h_lin = vee(S[ang, lin]),      h_ang = vee(S[ang, ang]) / 2,     vee(S) = sum_j x_j x y_j
+                                                                       for S = sum_j x_j y_j^T.
 
 Units: J linear rows m/rad, angular rows rad/rad; dJ/dq per rad more.
 """
@@ -73,15 +74,32 @@ class DerivativePlan:
         def stack(shift, is_w):
             return np.hstack([gather(b[1] if is_w else b[0], shift, is_w) for b in blocks])
 
-        # Y'[i] = P[i+1] Q[i+2] - P[i+2] Q[i+1]
-        self.P = np.stack((stack(1, False), stack(2, False)))          # (2, 3, blocks*n)
-        self.Q = np.stack((stack(2, True), stack(1, True)))
+        # Y'[i] = P[i+1] Q[i+2] - P[i+2] Q[i+1]: both products side by side, the difference and
+        # the suffix/prefix sums in one matrix product with [B; -B]
+        self.P = np.hstack((stack(1, False), stack(2, False)))          # (3, 2 * blocks*n)
+        self.Q = np.hstack((stack(2, True), stack(1, True)))
+        self.B2 = np.vstack((self.B, -self.B))
         self.X = np.hstack((np.arange(3, 6)[:, None] * n + j, np.arange(3)[:, None] * n + j))
-        # second order: Z = (J6 v) @ [Uc | Lr], Uc[k, j] = k <= j, Lr[k, j] = k > j
-        self.UL = np.hstack(((j[:, None] <= j[None, :]).astype(float), gt))
+        self.fold = np.vstack([np.eye(n)] * 6)                          # sum of 3 rows x 2 halves
+        # second order
+        self.K = np.triu(np.ones((n, n)), 1) * 2.0 + np.eye(n)
+        plus = {0: (3 + 1, 2), 1: (3 + 2, 0), 2: (3 + 0, 1)}              # S[ang i+1, lin i+2]
+        minus = {0: (3 + 2, 1), 1: (3 + 0, 2), 2: (3 + 1, 0)}
+        ip, im, coef = [], [], []
+        for r in rows:
+            r = int(r)
+            i, off = (r, 0) if r < 3 else (r - 3, 3)
+            ip.append(plus[i][0] * 6 + plus[i][1] + off)
+            im.append(minus[i][0] * 6 + minus[i][1] + off)
+            coef.append(1.0 if r < 3 else 0.5)
+        # h = S.ravel() @ vee_map: +1 / -1 (x 1/2 for angular rows) picks of the 6 x 6 S
+        self.vee_map = np.zeros((36, self.m))
+        for t, (a, b, c) in enumerate(zip(ip, im, coef)):
+            self.vee_map[a, t] += c
+            self.vee_map[b, t] -= c
+        self.vee_map_correction = -0.5 * self.vee_map
         self.wbuf = np.zeros(self.m * n + 1)   # scratch for contract() (not thread-safe)
-        self.vee_plus = np.array([5, 6, 1])    # S[1,2], S[2,0], S[0,1] in S.ravel()
-        self.vee_minus = np.array([7, 2, 3])   # S[2,1], S[0,2], S[1,0]
+        self.needs_zero_slot = bool(np.any(self.Q == zero_slot))
 
 
 class JacobianDerivatives:
@@ -111,33 +129,25 @@ class JacobianDerivatives:
     def contract(self, W: np.ndarray) -> np.ndarray:
         """g_k = sum_{a, j} W[a, j] dJ/dq_k[a, j] for a weight W (m x n) on the task rows."""
         pl = self.plan
-        buf = pl.wbuf                                # flattened W, then a zero slot for absent rows
-        buf[:-1] = W.reshape(-1)
-        P = self.J6.take(pl.P)
-        Q = buf.take(pl.Q)
-        PQ = P * Q
-        T = (PQ[0] - PQ[1]) @ pl.B                   # [C U + E U_strict | -D' L]  (3, 2n)
-        g2 = (self.J6.take(pl.X) * T).sum(axis=0)    # [A | Jv] . T, column-wise
-        n = pl.n
-        return g2[:n] + g2[n:]
+        if pl.needs_zero_slot:                       # flattened W, then a zero slot for absent rows
+            buf = pl.wbuf
+            buf[:-1] = W.reshape(-1)
+        else:
+            buf = W
+        T = (self.J6.take(pl.P) * buf.take(pl.Q)) @ pl.B2     # [C U + E U_strict | -D' L]  (3, 2n)
+        return (self.J6.take(pl.X) * T).reshape(-1) @ pl.fold  # [A | Jv] . T, column sums, folded
 
     def second_order(self, v: np.ndarray) -> np.ndarray:
         """h(v) = sum_{k,j} v_k v_j dJ/dq_k[:, j] on the task rows (m,)."""
         pl = self.plan
-        n = pl.n
-        Jvv = self.J6 * v                            # [V'; A'] (6, n)
-        Z = Jvv @ pl.UL                              # w = A' Uc, R = V' Lr
-        w, Ap = Z[3:, :n], Jvv[3:]
-        if not pl.ang:                               # translation rows only
-            S = w @ Jvv[:3].T + Ap @ Z[:3, n:].T
-            return (S.take(pl.vee_plus) - S.take(pl.vee_minus))[pl.rows]
-        h6 = np.zeros(6)
-        if pl.lin:
-            S = w @ Jvv[:3].T + Ap @ Z[:3, n:].T
-            h6[:3] = S.take(pl.vee_plus) - S.take(pl.vee_minus)
-        S = w @ Ap.T
-        h6[3:] = S.take(pl.vee_plus) - S.take(pl.vee_minus)
-        return h6[pl.rows]
+        J6v = self.J6 * v
+        return ((J6v @ pl.K) @ J6v.T).reshape(-1) @ pl.vee_map   # vee of J6 (K o v v^T) J6^T
+
+    def curvature_correction(self, v: np.ndarray) -> np.ndarray:
+        """-h(v)/2 (m,): the task-space correction that cancels the second-order tool motion of v."""
+        pl = self.plan
+        J6v = self.J6 * v
+        return ((J6v @ pl.K) @ J6v.T).reshape(-1) @ pl.vee_map_correction
 
 
 def derivative_tensor(J6: np.ndarray, rows: np.ndarray) -> np.ndarray:

@@ -85,19 +85,19 @@ class NullspaceStep:
         J = model.task_jacobian(J6)
         _, _, x, err = model.placement_and_error(x_d)
         Jp = model.pinv(J)
-        cmd = self.primary_gain * err
+        cmd = err if self.primary_gain == 1.0 else self.primary_gain * err
         if dx is not None:
             cmd = cmd + np.asarray(dx, dtype=float)
-        dq_p = Jp @ cmd
         dJ = model.derivatives(J6)
         value, grad = self.objective.evaluate(J, dJ)
         direction = grad - Jp @ (J @ grad)       # P grad u, P = I - J+ J (never formed)
         if self.scaling == "hard_limit":
             dq_n, alpha = scaling_mod.hard_limit(direction, self.gamma, self.dq_n_max)
         else:
-            dq_n, alpha = scaling_mod.proportional(direction, dq_p, self.gamma, self.dq_n_max)
+            dq_n, alpha = scaling_mod.proportional(direction, Jp @ cmd, self.gamma, self.dq_n_max)
         if self.curvature_compensation and alpha > 0.0:
-            dq_p = dq_p - Jp @ (0.5 * dJ.second_order(dq_n))
+            cmd = cmd + dJ.curvature_correction(dq_n)
+        dq_p = Jp @ cmd
         return StepResult(dq_p + dq_n, dq_p, dq_n, alpha, value, math.sqrt(grad @ grad), x, J)
 
     def step_limited(self, q, x_d, dt: float, dx=None) -> StepResult:

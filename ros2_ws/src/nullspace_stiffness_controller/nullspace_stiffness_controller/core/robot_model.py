@@ -7,7 +7,7 @@
 - ``jacobian(q)``: J (m x n), rows of the LOCAL_WORLD_ALIGNED frame Jacobian selected by the task
   axes (linear rows [m/rad], angular rows [rad/rad]), so that dx = J dq in base-aligned axes (the
   angular rows map dq to the angular velocity, not to the derivative of the rotation vector),
-- ``jacobian_derivatives(q)``: dJ/dq_k, an (n, m, n) array, exact (closed form, see below),
+- ``jacobian_derivatives(q)``: dJ/dq_k, an (n, m, n) array, exact (closed form),
 - ``pinv(J)``: a damped pseudo-inverse that is exact away from singularities and never NaN,
 - ``nullspace_projector(q)``: P = I - J+ J (eq 6 of P1).
 
@@ -16,11 +16,10 @@ controller step costs a single Pinocchio call (computeFrameJacobian, which also 
 """
 from __future__ import annotations
 
+import math
 import os
 from pathlib import Path
 from typing import Sequence
-
-import math
 
 import numpy as np
 import pinocchio as pin
@@ -250,11 +249,11 @@ class RobotModel:
         """(R, p, x, x_d - x) of the tool placement computed by the LAST kinematics call
         (full_jacobian / pose), without another forward-kinematics pass."""
         M = self.data.oMf[self.frame_id]
-        p = M.translation
+        p = M.translation.copy()                 # Pinocchio returns a view into its Data
         if not self._has_rot:
             x = p[self._row_index]
             return None, p, x, np.asarray(x_d, dtype=float) - x
-        R = M.rotation
+        R = M.rotation.copy()
         return R, p, self.task_coordinates(R, p), self.task_error_from_pose(R, p, x_d)
 
     def task_error(self, q, x_d) -> np.ndarray:

@@ -132,7 +132,8 @@ class CommandIntegrator:
         return CycleResult(self.q_cmd.copy(), z, z, z)
 
     def cycle(self, dt: float, advance: bool = True, nullspace: bool = True) -> CycleResult:
-        """One cycle of ``dt`` s: blend K_xd; if ``advance``, q_cmd += dq_P (+ dq_N if ``nullspace``)."""
+        """One cycle of ``dt`` s: blend K_xd; if ``advance``, q_cmd += dq_P (+ dq_N if
+        ``nullspace``), else hold q_cmd."""
         with self.lock:
             self.filter.update(dt)
             self._since_target += 1

@@ -28,7 +28,8 @@ class DeadlineLoop:
     def __init__(self, period: float, step: Callable[[float], None], stats: LoopStats | None = None,
                  max_lag: float = 0.02, spin_margin: float = 0.0,
                  on_error: Callable[[BaseException], None] | None = None,
-                 clock: Callable[[], float] = time.monotonic, priority: int = 0):
+                 clock: Callable[[], float] = time.monotonic, priority: int = 0,
+                 sleep: Callable[[float], None] = time.sleep):
         if period <= 0:
             raise ValueError(f"period must be > 0 s, got {period}")
         self.period = float(period)
@@ -38,6 +39,7 @@ class DeadlineLoop:
         self.spin_margin = float(spin_margin)
         self.on_error = on_error
         self.clock = clock
+        self.sleep = sleep
         self.overruns = 0
         self.priority = int(priority)
         self.priority_error = ""
@@ -63,7 +65,7 @@ class DeadlineLoop:
     def _wait_until(self, deadline: float) -> None:
         remaining = deadline - self.clock()
         if remaining > self.spin_margin:
-            time.sleep(remaining - self.spin_margin)
+            self.sleep(remaining - self.spin_margin)
         while self.clock() < deadline:
             pass
 
@@ -91,6 +93,6 @@ class DeadlineLoop:
             deadline += self.period
             lag = self.clock() - deadline
             if lag > self.max_lag:
-                skipped = int(lag / self.period) + 1
+                skipped = int(lag / self.period + 1e-6) + 1
                 self.overruns += skipped
                 deadline += skipped * self.period

@@ -21,6 +21,7 @@ import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PoseStamped
 from rcl_interfaces.msg import SetParametersResult
+from rclpy.clock import Clock, ClockType
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
@@ -36,6 +37,9 @@ from .loop_stats import LoopStats
 from .polled_subscription import PolledSubscription
 from .ros_parameters import declare_all
 from .stiffness_input import check_axes
+
+#: joint_states mode: wall-clock silence (s) after which the state is reported stale.
+SILENCE_LIMIT = 1.0
 
 
 class NullspaceController(Node):
@@ -76,6 +80,12 @@ class NullspaceController(Node):
         self.create_timer(1.0 / values["state_rate"], self._publish_state)
         self.create_timer(1.0, self._publish_diagnostics)
         self.loop = None
+        self._last_arrival = time.monotonic()
+        if self.mode == "joint_states":
+            # sim-time timers stop with /clock; this one runs on the steady clock and reports
+            # a source that went silent (nothing else would: cycles only run on arrivals)
+            self.create_timer(0.1, self._silence_check,
+                              clock=Clock(clock_type=ClockType.STEADY_TIME))
         if self.mode == "timer":
             self._timer_last: float | None = None
             self.create_timer(self.period, self._timer_cycle)
@@ -133,10 +143,20 @@ class NullspaceController(Node):
                                                     res.velocity))
             self.stats.record(start, time.monotonic() - start)
 
+    def _silence_check(self) -> None:
+        """joint_states mode: no joint_states for SILENCE_LIMIT s of wall time = the source (or
+        the simulation) stopped; the sim-time watchdog cannot see it, so report it here."""
+        silent = time.monotonic() - self._last_arrival
+        if self.rt.integrator is not None and silent > SILENCE_LIMIT:
+            self.rt.watch_reason = (f"joint_states stale: none for {silent * 1e3:.0f} ms of wall "
+                                    "time (command held)")
+            self._publish_state()
+
     # ------------------------------------------------------------------ subscriptions
     def _on_joint_states(self, msg: JointState) -> None:
         t = msgs.stamp_seconds(msg.header.stamp)
         if self.mode == "joint_states":   # sim time: the message's own stamp is its arrival
+            self._last_arrival = time.monotonic()
             self.rt.on_joint_states(msg.name, msg.position, t, t)
             self._stamp_cycle(msg.header.stamp, t)
         else:

@@ -81,9 +81,10 @@ SPECS: tuple[ParamSpec, ...] = (
     ParamSpec("watchdog_timeout", 0.05, "joint_states older than this hold the command", unit="s",
               low=1e-3, high=10.0),
     ParamSpec("loop_mode", "auto", "What drives a cycle: wall = own 1/rate thread on the monotonic "
-              "clock; timer = an rclpy timer in the executor (for comparison); joint_states = each joint_states message (one cycle per 1/rate of its "
-              "stamps, every message answered with a command carrying its stamp, for the bridge's "
-              "lockstep); auto = joint_states under use_sim_time, else wall",
+              "clock; timer = an rclpy timer in the executor (for comparison); joint_states = "
+              "each joint_states message (one cycle per 1/rate of its stamps, every message "
+              "answered with a command carrying its stamp, for the bridge's lockstep); "
+              "auto = joint_states under use_sim_time, else wall",
               choices=("auto", "wall", "timer", "joint_states"), read_only=True),
     ParamSpec("realtime_priority", 0, "SCHED_FIFO priority of the wall-mode loop thread (0 = "
               "normal scheduling; needs CAP_SYS_NICE, else a warning and normal scheduling)",
@@ -129,7 +130,8 @@ def check_joint_stiffness(values: Sequence[float], n: int) -> str:
     if reason:
         return reason
     if len(values) != n:
-        return f"joint_stiffness_model has {len(values)} values; expected {n} (one per active joint)"
+        return (f"joint_stiffness_model has {len(values)} values; expected {n} "
+                "(one per active joint)")
     return ""
 
 

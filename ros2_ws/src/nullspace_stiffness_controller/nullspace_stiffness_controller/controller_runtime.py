@@ -108,6 +108,7 @@ class ControllerRuntime:
             self.reject("tcp_target before the first joint_states")
         else:
             self.integrator.set_target(x_d)
+            self.rejection = ""
 
     def apply(self, changes: dict) -> None:
         """Apply validated parameter changes."""

@@ -28,7 +28,8 @@ class TimingSummary:
     def line(self, label: str = "") -> str:
         us = 1e6
         return (f"{label}cycles {self.count}, rate {self.rate:.2f} Hz, period p50/p99/max "
-                f"{self.period_p50 * us:.0f}/{self.period_p99 * us:.0f}/{self.period_max * us:.0f} us, "
+                f"{self.period_p50 * us:.0f}/{self.period_p99 * us:.0f}/"
+                f"{self.period_max * us:.0f} us, "
                 f"compute p50/p99/max {self.compute_p50 * us:.1f}/{self.compute_p99 * us:.1f}/"
                 f"{self.compute_max * us:.1f} us")
 

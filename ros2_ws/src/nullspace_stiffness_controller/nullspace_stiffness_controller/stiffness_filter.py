@@ -18,7 +18,7 @@ import numpy as np
 
 
 class StiffnessFilter:
-    """Blends the K_xd in effect toward the latest accepted target with time constant ``tau`` (s)."""
+    """Blends the K_xd in effect toward the latest accepted target, time constant ``tau`` (s)."""
 
     def __init__(self, K_initial: np.ndarray, tau: float):
         self.value = np.array(K_initial, dtype=float)

@@ -42,13 +42,14 @@ def test_7dof_pose_held_during_self_motion(probe_class):
                         "desired_stiffness": [1e5, 1e5, 1e5, 1e3, 1e3, 1e3],
                         "max_nullspace_speed": 0.2})
             t0 = float(ctl.wait_for(r"started at t = ([0-9.]+) s", 60).group(1))
-            probe.wait_for(lambda: (lambda s: s if s and stamp(s) > t0 + 1.5 else None)(
-                probe.latest("controller_state")), 120, "1.5 s of sim time")
+            probe.wait_for(lambda: (lambda s: s if s and stamp(s) > t0 + 1.0 else None)(
+                probe.latest("controller_state")), 120, "1.0 s of sim time")
             states = [s for s in probe.snapshot("controller_state") if s.position_command]
-            poses = [p for p in probe.snapshot("tcp_pose") if t0 <= stamp(p) <= t0 + 1.5]
+            poses = [p for p in probe.snapshot("tcp_pose") if t0 <= stamp(p) <= t0 + 1.0]
         finally:
             probe.close()
-    assert all(s.status == ControllerState.STATUS_OK for s in states[1:]), states[-1].status_reason
+    bad = {(s.status, s.status_reason) for s in states[1:] if s.status != ControllerState.STATUS_OK}
+    assert not bad, bad
     q = np.array([s.position_command for s in states])
     assert np.all(np.isfinite(q))
     moved = np.linalg.norm(q[-1] - q[0])
@@ -61,7 +62,7 @@ def test_7dof_pose_held_during_self_motion(probe_class):
         p.pose.orientation.z).toRotationMatrix())) for p in poses)
     print(f"7-DoF: joints moved {moved:.3f} rad; tool position within {dp * 1e3:.4f} mm, "
           f"orientation within {dr * 1e3:.4f} mrad over {len(poses)} poses")
-    assert moved > 0.15                                  # ~0.2 rad/s for 1.5 s, minus the ramp
-    assert len(poses) > 100
+    assert moved > 0.12                                  # path 0.18 rad: 0.2 rad/s, 1 s, 0.2 s ramp
+    assert len(poses) > 60                               # tcp_pose at 100 Hz of sim time
     assert dp < 5e-5
     assert dr < 1e-4

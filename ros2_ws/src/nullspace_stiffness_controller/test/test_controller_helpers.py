@@ -53,17 +53,50 @@ def t_span(s):
     return s._last - s._first
 
 
-def test_deadline_loop_keeps_mean_rate():
-    calls = []
-    loop = DeadlineLoop(2e-3, lambda t: calls.append(t))
-    loop.start()
-    time.sleep(0.5)
-    loop.stop()
-    assert not loop.running
-    span = calls[-1] - calls[0]
-    rate = (len(calls) - 1) / span
-    # absolute deadlines: the mean rate only depends on the schedule (shared CI machine: 5%)
-    assert rate == pytest.approx(500.0, rel=0.05)
+class FakeTime:
+    """A clock that only advances when the loop sleeps or 'computes' (deterministic)."""
+
+    def __init__(self):
+        self.t = 100.0
+
+    def clock(self):
+        return self.t
+
+    def sleep(self, dt):
+        self.t += dt
+
+
+def run_fake_loop(period, compute, n, max_lag=0.02):
+    ft = FakeTime()
+    starts = []
+    loop = DeadlineLoop(period, None, max_lag=max_lag, clock=ft.clock, sleep=ft.sleep)
+
+    def step(t):
+        starts.append(t)
+        ft.t += compute(len(starts))
+        if len(starts) >= n:
+            loop._stop.set()
+
+    loop.step = step
+    loop._run()
+    return np.array(starts), loop
+
+
+def test_deadline_loop_absolute_deadlines():
+    # compute time varies 0..0.9 ms, sometimes 1.5 ms (late): starts stay on t0 + k T on average
+    starts, loop = run_fake_loop(1e-3, lambda k: 1.5e-3 if k % 50 == 0 else (k % 10) * 1e-4, 2001)
+    assert loop.overruns == 0
+    # lateness of each start relative to the schedule t0 + k T: never early, never accumulating
+    # (a relative re-arm would drift by 0.5 ms at every late cycle: 20 ms over this run)
+    phase = (starts - starts[0]) - np.arange(len(starts)) * 1e-3
+    assert phase.min() >= -1e-9 and phase.max() <= 0.5e-3 + 1e-9
+    assert (len(starts) - 1) / (starts[-1] - starts[0]) == pytest.approx(1000.0, rel=1e-3)
+
+
+def test_deadline_loop_skips_after_long_stall():
+    starts, loop = run_fake_loop(1e-3, lambda k: 0.05 if k == 100 else 1e-4, 300)
+    assert loop.overruns == 50          # a 50 ms stall: 50 cycles skipped, no burst of catch-up
+    assert np.diff(starts).max() == pytest.approx(0.05 + 1e-3, abs=1e-6)
 
 
 def test_deadline_loop_survives_exceptions():

@@ -206,3 +206,15 @@ def test_enable_service_switches_nullspace_motion(wall):
     st = probe.latest("controller_state")
     assert st.joint_names == ["joint_s", "joint_u", "joint_b"]
     assert math.isfinite(st.objective_value) and st.loop_rate > 0
+
+
+@pytest.mark.parametrize("params, fragment", [
+    ({"desired_stiffness": [float("nan"), 1e5]}, "non-finite"),
+    ({"joint_stiffness_model": [1.0, 2.0]}, "expected 3"),
+    ({"active_joints": ["joint_s", "joint_q", "joint_b"]}, "are not joints of"),
+])
+def test_invalid_parameters_at_start_exit_with_reason(params, fragment):
+    with ProcessGraph() as g:
+        ctl = g.start_node("nullspace_stiffness_controller", "nullspace_controller", params=params)
+        assert ctl.proc.wait(60) == 2
+        assert fragment in ctl.log()

@@ -112,3 +112,14 @@ def test_factory_and_interface(planar):
     q = np.array([0.3, -1.2, 0.8])
     fd = _fd_gradient(obj, q)
     np.testing.assert_allclose(obj.gradient(q), fd, rtol=1e-6, atol=1e-6 * np.abs(fd).max())
+
+
+@pytest.mark.parametrize("model_name", ["compliance", "paper"])
+def test_stiffness_error_at_singularity_raises_objective_error(planar, model_name):
+    obj = make_objective("stiffness_error", planar, p1.K_XD_P1, p1.K_Q_P1, stiffness_model=model_name)
+    q = np.zeros(3)  # stretched arm: J has rank 1, K_x is undefined
+    with pytest.raises(ObjectiveError, match="singular"):
+        obj.value_and_gradient(q)
+    # offdiag stays defined there (it only needs J)
+    u, g = make_objective("offdiag", planar, p1.K_XD_P1, p1.K_Q_P1).value_and_gradient(q)
+    assert np.isfinite(u) and np.all(np.isfinite(g))

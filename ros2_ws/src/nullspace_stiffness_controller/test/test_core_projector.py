@@ -3,6 +3,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as hst
 
 from nullspace_stiffness_controller.core import limits, p1, scaling
 from nullspace_stiffness_controller.core.objectives import make_objective
@@ -147,3 +149,47 @@ def test_step_result_does_not_alias_model_data(planar):
     planar.fk(np.zeros(3))
     np.testing.assert_array_equal(r.x, x)
     np.testing.assert_array_equal(r.J, J)
+
+
+_PLANAR = p1.planar_model()
+_vec = hst.lists(hst.floats(-2.0, 2.0), min_size=3, max_size=3)
+
+
+@settings(max_examples=200, deadline=None)
+@given(_vec, _vec, _vec, hst.lists(hst.floats(0.01, 3.0), min_size=3, max_size=3))
+def test_saturate_step_property(q, dq_p, dq_n, v):
+    q, dq_p, dq_n, v = (np.array(a) for a in (q, dq_p, dq_n, v))
+    lower, upper = -np.ones(3) * 1.5, np.ones(3) * 1.5
+    q = np.clip(q, lower, upper)
+    p, n, s_p, s_n = limits.saturate_step(q, dq_p, dq_n, lower, upper, v, 0.1)
+    dq = p + n
+    assert np.all(q + dq <= upper + 1e-12) and np.all(q + dq >= lower - 1e-12)
+    assert np.all(np.abs(dq) <= v * 0.1 + 1e-12)
+    assert 0.0 <= s_p <= 1.0 and 0.0 <= s_n <= 1.0
+    np.testing.assert_allclose(p, s_p * dq_p)
+    np.testing.assert_allclose(n, s_n * dq_n)
+
+
+@settings(max_examples=200, deadline=None)
+@given(hst.lists(hst.floats(-1e3, 1e3), min_size=6, max_size=6), hst.floats(0.0, 1.0))
+def test_pinv_never_nan_property(entries, rank_kill):
+    model = _PLANAR
+    J = np.array(entries).reshape(2, 3) * 1e-3
+    J[1] = rank_kill * J[1] + (1 - rank_kill) * J[0]  # sweeps through rank 1
+    Jp = model.pinv(J)
+    assert np.all(np.isfinite(Jp))
+    # exact inverse away from singularity, damped (||J+|| <= 1/(2 lambda)) near it
+    s_min = np.linalg.svd(J, compute_uv=False)[-1]
+    if s_min >= model.singular_threshold:
+        np.testing.assert_allclose(J @ Jp, np.eye(2), atol=1e-9)
+
+
+def test_step_holds_null_space_motion_where_objective_is_undefined(planar):
+    obj = make_objective("stiffness_error", planar, p1.K_XD_P1, p1.K_Q_P1)
+    s = NullspaceStep(planar, obj)
+    q = np.zeros(3)  # singular: K_x undefined
+    r = s.step(q, planar.fk(q) + np.array([-1e-3, 0.0]))
+    assert "singular" in r.held
+    assert np.all(r.dq_n == 0.0) and np.isnan(r.value)
+    assert np.all(np.isfinite(r.dq))
+    assert s.step(p1.CASES[1].q_in, planar.fk(p1.CASES[1].q_in)).held == ""

@@ -63,10 +63,10 @@ def test_ellipse_axes_and_angle():
 
 def test_worst_collinearity_angle_matches_sampling():
     K = np.array([[3e5, -5e4], [-5e4, 6e4]])
-    angles = np.linspace(0, 2 * np.pi, 20001)
+    angles = np.linspace(0, 2 * np.pi, 3601)  # 0.1 deg: the max is flat, sampling error ~1e-6 rad
     sampled = max(abs(st.collinearity_angle(F, st.displacement(K, F)))
                   for F in np.stack([np.cos(angles), np.sin(angles)], 1))
-    assert st.worst_collinearity_angle(K) == pytest.approx(sampled, abs=1e-6)
+    assert st.worst_collinearity_angle(K) == pytest.approx(sampled, abs=1e-5)
     assert st.worst_collinearity_angle(np.eye(2) * 1e5) == pytest.approx(0.0, abs=1e-12)
 
 

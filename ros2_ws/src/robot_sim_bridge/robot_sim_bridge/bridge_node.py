@@ -81,7 +81,13 @@ class SimBridge(Node):
         self.pose_every = max(1, int(round(1.0 / (values["pose_rate"] * dt))))
         self._wire(values["publish_clock"])
         self.add_on_set_parameters_callback(self._on_set_parameters)
+        # messages are reused (only the physics thread touches them): building a new one
+        # costs more than publishing it
         self._js = JointState(name=list(self.sim.joint_names))
+        self._clock = Clock()
+        self._disp, self._pose, self._wrench = Vector3Stamped(), PoseStamped(), WrenchStamped()
+        for msg in (self._disp, self._pose, self._wrench):
+            msg.header.frame_id = "base_link"
         self._warned: dict[str, float] = {}
         self._timeouts_seen = 0
 
@@ -138,29 +144,26 @@ class SimBridge(Node):
         js.position, js.velocity, js.effort = s.q.tolist(), s.qd.tolist(), s.tau.tolist()
         self.pub_js.publish(js)
         if self.pub_clock is not None:
-            clock = Clock()
+            clock = self._clock
             clock.clock.sec, clock.clock.nanosec = divmod(s.stamp_ns, 1_000_000_000)
             self.pub_clock.publish(clock)
         if s.step % self.sensor_every == 0:
             reading, saturated = self.sensor.read(s.tcp_position)
-            msg = Vector3Stamped()
+            msg = self._disp
             _stamp(msg, s.stamp_ns)
-            msg.header.frame_id = "base_link"
             msg.vector.x, msg.vector.y, msg.vector.z = reading.tolist()
             self.pub_disp.publish(msg)
             if saturated:
                 self.warn("laser sensor saturated (|d| > sensor_range/2)")
         if s.step % self.pose_every == 0:
-            pose = PoseStamped()
+            pose = self._pose
             _stamp(pose, s.stamp_ns)
-            pose.header.frame_id = "base_link"
             p, o = pose.pose.position, pose.pose.orientation
             p.x, p.y, p.z = s.tcp_position.tolist()
             o.x, o.y, o.z, o.w = s.tcp_orientation.tolist()
             self.pub_pose.publish(pose)
-            w = WrenchStamped()
+            w = self._wrench
             _stamp(w, s.stamp_ns)
-            w.header.frame_id = "base_link"
             f, m = w.wrench.force, w.wrench.torque
             f.x, f.y, f.z = s.force.tolist()
             m.x, m.y, m.z = s.torque.tolist()

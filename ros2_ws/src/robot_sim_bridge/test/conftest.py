@@ -33,6 +33,7 @@ class Probe:
         self.displacement = None
         self.on_joint_state = None  # optional callback(msg) run in the executor thread
         self._closed = False
+        self._clients: dict = {}
         # reliable (a sensor-data reader works too): a test must not lose samples it counts
         self.node.create_subscription(JointState, "joint_states", self._js, 100)
         self.node.create_subscription(Vector3Stamped, "tcp_displacement", self._disp, 10)
@@ -94,14 +95,24 @@ class Probe:
         msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(int(stamp_ns), 1_000_000_000)
         self.pub_cmd.publish(msg)
 
-    def call(self, srv_type, name: str, request, timeout: float = 20.0):
-        client = self.node.create_client(srv_type, name)
+    def call(self, srv_type, name: str, request, timeout: float = 20.0, attempts: int = 3):
+        """Call a service; the request is re-sent if no response comes within timeout/attempts
+        (a response can be lost while DDS is still matching a new client's reader; every
+        bridge service is idempotent)."""
+        client = self._clients.get(name)
+        if client is None:
+            client = self._clients[name] = self.node.create_client(srv_type, name)
         if not client.wait_for_service(timeout_sec=timeout):
             raise AssertionError(f"service {name} not available")
-        future = client.call_async(request)
-        self.wait_until(future.done, timeout, f"{name} response")
-        self.node.destroy_client(client)
-        return future.result()
+        for _ in range(attempts):
+            future = client.call_async(request)
+            deadline = time.monotonic() + timeout / attempts
+            while time.monotonic() < deadline and not future.done():
+                time.sleep(0.01)
+            if future.done():
+                return future.result()
+            client.remove_pending_request(future)
+        raise AssertionError(f"no {name} response in {attempts} attempts")
 
     def close(self) -> None:
         if self._closed:

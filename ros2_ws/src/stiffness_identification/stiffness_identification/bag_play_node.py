@@ -18,7 +18,6 @@ import time
 import rclpy
 import rclpy.duration
 import rclpy.executors
-import rclpy.utilities
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
@@ -26,7 +25,7 @@ from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 
-from . import bag_format, bag_reader, playback
+from . import bag_format, bag_reader, playback, recording
 from .bag_format import BagFormatError
 from .bag_recorder_node import message_class
 
@@ -129,7 +128,7 @@ class BagPlayer(Node):
 
 def parse_args(argv: list[str]) -> list[Parameter]:
     """Plain command-line options (ROS arguments removed) -> parameter overrides."""
-    user = rclpy.utilities.remove_ros_args(argv)[1:]
+    user = recording.user_args(argv)
     parser = argparse.ArgumentParser(prog="bag_play", description=__doc__.split("\n")[0])
     parser.add_argument("bag", nargs="?")
     parser.add_argument("--rate", type=float)

@@ -20,7 +20,6 @@ import sys
 import threading
 
 import rclpy
-import rclpy.utilities
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
@@ -179,7 +178,7 @@ class BagRecorder(Node):
 
 def parse_args(argv: list[str]) -> list[Parameter]:
     """Plain command-line options (ROS arguments removed) -> parameter overrides."""
-    user = rclpy.utilities.remove_ros_args(argv)[1:]
+    user = recording.user_args(argv)
     parser = argparse.ArgumentParser(prog="bag_recorder", description=__doc__.split("\n")[0])
     parser.add_argument("topics", nargs="*", help="topics (default: all)")
     parser.add_argument("-o", "--output", help="bag folder to create")

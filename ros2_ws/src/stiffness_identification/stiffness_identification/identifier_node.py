@@ -99,13 +99,19 @@ class StiffnessIdentifier(Node):
         return FitLimits(self.p["min_force"], self.p["min_counts"], self.p["max_condition"],
                          self.p["max_relative_uncertainty"])
 
-    def header(self):
+    def header(self, t: float | None = None):
+        """Header at ROS time t (s; default now), frame base_link."""
+        from builtin_interfaces.msg import Time
         from std_msgs.msg import Header
-        return Header(stamp=self.get_clock().now().to_msg(), frame_id="base_link")
+        if t is None:
+            return Header(stamp=self.get_clock().now().to_msg(), frame_id="base_link")
+        sec = int(np.floor(t))
+        return Header(stamp=Time(sec=sec, nanosec=int((t - sec) * 1e9)), frame_id="base_link")
 
-    def models_now(self) -> dict | None:
-        t = self.rig.now()
-        _, q = self.rig.configuration(t - 1.0, t + 1.0)
+    def models_now(self, t: float | None = None) -> dict | None:
+        """Both model stiffnesses at the configuration of time t (default: the latest)."""
+        t0, t1 = (self.rig.now() - 1.0, float("inf")) if t is None else (t - 1.0, t)
+        _, q = self.rig.configuration(t0, t1)
         if len(q) == 0:
             return None
         return self.predictor.predict(self.rig.positions_at(q[-1]))

@@ -12,6 +12,16 @@ for T ≫ dt), and its noise falls as 1/sqrt(samples in the window). The excitat
 task axes within one window (a rotating force with period ≤ T does), otherwise P blows up along the
 unexcited direction: :attr:`RecursiveCompliance.condition` measures that.
 
+Rotating excitation (``structure="general"``): the arm's response lags the force (joint dampers:
+δq solves K δq + D δq̇ = Jᵀ F), so under F(t) = |F| [cos ωt, sin ωt] the measurement is close to
+δx = C_x F(t − τ) = C_x R(−ωτ) F(t). A symmetric fit of that is biased by about ωτ times the
+anisotropy of C_x (5 % at 1 Hz and τ = 10 ms for CASE#1), and at one frequency F and Ḟ carry the
+same information, so a separate rate term is not identifiable. Instead a general (non-symmetric)
+G is fitted, δx = G F + b, and the lag is removed in closed form (:func:`rotation_symmetrise`):
+the angle φ that makes G R(φ) symmetric is tan φ = (G12 − G21)/(G11 + G22), and
+C_x = sym(G R(φ)), τ = φ/ω. (Inertia gives C_x(ω) = (K − ω² M)⁻¹ and cannot be separated from
+C_x at one frequency: keep ω well below the arm's first mode.)
+
 Internally y is in units of ``displacement_scale`` and F of ``force_scale`` so that θ is O(1).
 """
 from __future__ import annotations
@@ -19,6 +29,26 @@ from __future__ import annotations
 import numpy as np
 
 from .static_fit import symmetric_basis
+
+
+def general_basis(m: int) -> list[np.ndarray]:
+    """The m² unit matrices E_ab, row by row."""
+    out = []
+    for a in range(m):
+        for b in range(m):
+            e = np.zeros((m, m))
+            e[a, b] = 1.0
+            out.append(e)
+    return out
+
+
+def rotation_symmetrise(g: np.ndarray) -> tuple[np.ndarray, float]:
+    """(C, φ): the rotation φ (rad) with G R(φ) symmetric, tan φ = (G12 − G21)/(G11 + G22), and
+    C = sym(G R(φ)) (2-D). For G = C R(−φ₀) with C symmetric it returns C and φ₀ exactly."""
+    phi = float(np.arctan2(g[0, 1] - g[1, 0], g[0, 0] + g[1, 1]))
+    c, s = np.cos(phi), np.sin(phi)
+    m = g @ np.array([[c, -s], [s, c]])
+    return 0.5 * (m + m.T), phi
 
 
 def forgetting_factor(time_constant: float, sample_period: float) -> float:
@@ -33,7 +63,7 @@ class RecursiveCompliance:
 
     def __init__(self, m: int = 2, forgetting: float = 0.999, fit_offset: bool = True,
                  force_scale: float = 74.0, displacement_scale: float = 1e-4,
-                 initial_covariance: float = 1e3):
+                 initial_covariance: float = 1e3, structure: str = "symmetric"):
         if not 0.0 < forgetting <= 1.0:
             raise ValueError(f"forgetting factor must be in (0, 1], got {forgetting}")
         self.m = m
@@ -41,7 +71,10 @@ class RecursiveCompliance:
         self.fit_offset = fit_offset
         self.fs = float(force_scale)
         self.ds = float(displacement_scale)
-        self._basis = symmetric_basis(m)
+        if structure not in ("symmetric", "general") or (structure == "general" and m != 2):
+            raise ValueError(f"structure must be symmetric or (2-D) general, got {structure!r}")
+        self.structure = structure
+        self._basis = symmetric_basis(m) if structure == "symmetric" else general_basis(m)
         self.p_c = len(self._basis)
         self.n_par = self.p_c + (m if fit_offset else 0)
         self.p0 = float(initial_covariance)
@@ -78,10 +111,22 @@ class RecursiveCompliance:
         return err * self.ds
 
     @property
-    def compliance(self) -> np.ndarray:
-        """C_x (m/N)."""
+    def matrix(self) -> np.ndarray:
+        """The fitted matrix (m/N): C_x (symmetric) or G (general)."""
         c = sum(t * e for t, e in zip(self.theta[:self.p_c], self._basis))
         return c * self.ds / self.fs
+
+    @property
+    def compliance(self) -> np.ndarray:
+        """C_x (m/N); for the general structure the lag-corrected sym(G R(φ))."""
+        if self.structure == "general":
+            return rotation_symmetrise(self.matrix)[0]
+        return self.matrix
+
+    @property
+    def phase(self) -> float:
+        """φ (rad) by which the response lags a rotating force (general structure; else 0)."""
+        return rotation_symmetrise(self.matrix)[1] if self.structure == "general" else 0.0
 
     @property
     def stiffness(self) -> np.ndarray | None:
@@ -94,7 +139,7 @@ class RecursiveCompliance:
     @property
     def offset(self) -> np.ndarray:
         """b (m)."""
-        return self.theta[self.p_c:] * self.ds if self.fit_offset else np.zeros(self.m)
+        return self.theta[self.n_par - self.m:] * self.ds if self.fit_offset else np.zeros(self.m)
 
     @property
     def condition(self) -> float:

@@ -2,6 +2,9 @@
 with the force the bridge reported applying at that instant (zero-order hold on applied_wrench,
 so the pairing has no publication lag), and keeps the history for the report.
 
+A rotating excitation is fitted with the general structure and its lag removed (online_rls);
+``lag`` = φ/ω is the response delay that this removed (s).
+
 Validity of the running estimate: at least one excitation period and one time constant T have
 passed since the start (every direction excited, the initial prior forgotten), and the RLS
 covariance is well conditioned (``max_condition``).
@@ -25,9 +28,12 @@ def pair_zoh(t, t_force, forces) -> np.ndarray | None:
 
 class OnlineRun:
     def __init__(self, m: int, t0: float, time_constant: float, sample_period: float,
-                 period: float, force_scale: float, max_condition: float = 1e4):
+                 period: float, force_scale: float, max_condition: float = 1e4,
+                 rotating: bool = True):
         self.rls = RecursiveCompliance(m=m, forgetting=forgetting_factor(time_constant, sample_period),
-                                       force_scale=max(force_scale, 1e-9))
+                                       force_scale=max(force_scale, 1e-9),
+                                       structure="general" if rotating else "symmetric")
+        self.omega = 2.0 * np.pi / period if rotating else 0.0
         self.t0 = t0
         self.T = time_constant
         self.period = period
@@ -58,6 +64,11 @@ class OnlineRun:
             self.noise2 = (1 - a) * self.noise2 + a * float(np.mean(err ** 2))
         self.last_t = float(t[-1])
         return int(t.size)
+
+    @property
+    def lag(self) -> float:
+        """Response delay behind the rotating force (s): φ/ω; 0 for the alternating one."""
+        return self.rls.phase / self.omega if self.omega else 0.0
 
     @property
     def noise(self) -> float:

@@ -52,7 +52,8 @@ class OnlineService:
             zero_reference(rig, p["settle_time"], p["zero_sensor_first"])
             t0 = rig.now()
             self.run = OnlineRun(len(node.axes), t0, p["online_time_constant"], dt,
-                                 1.0 / p["online_frequency"], max(p["online_force"], 1e-9))
+                                 1.0 / p["online_frequency"], max(p["online_force"], 1e-9),
+                                 rotating=p["online_excitation"] == "rotating")
             rig.set_excitation(self._pattern(t0))
         except (ProcedureError, ValueError) as exc:
             rig.release()
@@ -85,12 +86,15 @@ class OnlineService:
         run.feed(td, dx, tf, f)
         problem = rig.wait_data(now - rig.stale_timeout, wall_grace=0.0)
         valid, reason = (False, problem) if problem else run.validity(now)
-        models = node.models_now()
-        est = online_estimate(run.rls, node.axes, node.header(), models, valid, reason,
+        # the exponential window's centroid lies T behind its newest sample: the estimate describes
+        # K_x at t - T (exact for a linearly drifting K_x), so it is stamped, and compared, there
+        t_est = max(run.t0, run.last_t - run.T)
+        models = node.models_now(t_est)
+        est = online_estimate(run.rls, node.axes, node.header(t_est), models, valid, reason,
                               run.T, now - run.t0, run.noise)
         k = np.array(est.stiffness.data).reshape(len(node.axes), -1) if est.valid else \
             np.full((len(node.axes),) * 2, np.nan)
-        run.history.append((now, k, models))
+        run.history.append((t_est, k, models))
         node.pub.publish(est)
 
     def _on_stop(self, _req, res):
@@ -113,6 +117,7 @@ class OnlineService:
         k = run.rls.stiffness
         res.success = k is not None
         res.message = (f"{run.rls.count} samples over {run.last_t - run.t0:.2f} s; last K_x = "
-                       f"{np.round(k, 1).tolist() if k is not None else None} N/m")
+                       f"{np.round(k, 1).tolist() if k is not None else None} N/m; response lag "
+                       f"{run.lag * 1e3:.2f} ms (removed)")
         node.get_logger().info(f"online/stop: {res.message}")
         return res

@@ -111,6 +111,23 @@ def run_info(argv: Sequence[str] | None = None) -> dict[str, str]:
     }
 
 
+def user_args(argv: Sequence[str]) -> list[str]:
+    """The arguments of ``argv[1:]`` outside ``--ros-args ... [--]`` blocks (what argparse gets).
+
+    Unlike rclpy's remove_ros_args this keeps ``a:=b`` words (e.g. ``--remap /a:=/b``), which rcl
+    would take for legacy remapping rules.
+    """
+    out, inside = [], False
+    for word in list(argv)[1:]:
+        if word == "--ros-args":
+            inside = True
+        elif inside and word == "--":
+            inside = False
+        elif not inside:
+            out.append(word)
+    return out
+
+
 def default_bag_name() -> str:
     """rosbag2's default bag folder name, ``rosbag2_YYYY_MM_DD-HH_MM_SS``."""
     return time.strftime("rosbag2_%Y_%m_%d-%H_%M_%S")

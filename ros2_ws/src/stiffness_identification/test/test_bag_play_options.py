@@ -12,6 +12,7 @@ sys.path.insert(0, str(Path(__file__).parent))
 from bag_test_graph import quiet_graph  # noqa: E402
 from bag_synthetic import joint_state_cdr as _joint_state  # noqa: E402
 
+from nullspace_stiffness_controller.process_graph import executable  # noqa: E402
 from stiffness_identification.bag_writer import BagWriter  # noqa: E402
 
 pytestmark = pytest.mark.ros
@@ -32,8 +33,11 @@ n.create_subscription(JointState, 'kept', lambda m: got['kept'].append(m.positio
 n.create_subscription(Clock, '/clock', lambda m: got['clock'].append(
     m.clock.sec + 1e-9 * m.clock.nanosec), qos)
 print('listener ready', flush=True)
-end = time.monotonic() + {duration}
-while time.monotonic() < end:
+end = time.monotonic() + 30.0          # stop on the counts below (no timing assumed)
+while time.monotonic() < end and (len(got['moved']) < {moved} or len(got['kept']) < {kept}):
+    rclpy.spin_once(n, timeout_sec=0.05)
+linger = time.monotonic() + 0.5
+while time.monotonic() < linger:       # anything extra would show here
     rclpy.spin_once(n, timeout_sec=0.05)
 print('moved', len(got['moved']), 'first', got['moved'][:1], flush=True)
 print('kept', len(got['kept']), flush=True)
@@ -62,11 +66,12 @@ def _count(log: str, what: str) -> int:
 def test_filter_remap_offset_and_clock(tmp_path):
     bag = _small_bag(tmp_path / "small")
     with quiet_graph(tmp_path / "logs") as graph:
-        listener = graph.start_python("listener", LISTENER.replace("{duration}", "6.0"),
+        listener = graph.start_python("listener", LISTENER.replace("{moved}", "100").replace("{kept}", "100"),
                                       ready="listener ready")
-        player = graph.start_node("stiffness_identification", "bag_play", params={
-            "bag": str(bag), "topics": ["/a", "/b"], "remap": ["/a:=/moved", "/b:=/kept"],
-            "start_offset": 1.0, "rate": 2.0, "clock": 50.0, "wait_for_subscribers": True})
+        # the plain command line (what a user types), not --ros-args
+        player = graph.start("bag_play", executable("stiffness_identification", "bag_play") + [
+            str(bag), "--topics", "/a", "/b", "--remap", "/a:=/moved", "/b:=/kept",
+            "--start-offset", "1.0", "--rate", "2.0", "--clock", "50", "--wait-for-subscribers"])
         assert player.proc.wait(timeout=30) == 0, player.log_tail()
         listener.proc.wait(timeout=30)
         log = listener.log()
@@ -83,15 +88,15 @@ def test_filter_remap_offset_and_clock(tmp_path):
 def test_loop_replays_again_and_bad_input_is_refused(tmp_path):
     bag = _small_bag(tmp_path / "small")
     with quiet_graph(tmp_path / "logs") as graph:
-        listener = graph.start_python("listener", LISTENER.replace("{duration}", "4.0"),
+        listener = graph.start_python("listener", LISTENER.replace("{moved}", "450").replace("{kept}", "0"),
                                       ready="listener ready")
         player = graph.start_node("stiffness_identification", "bag_play", params={
-            "bag": str(bag), "topics": ["/a"], "remap": ["/a:=/moved"], "rate": 4.0,
-            "loop": True, "wait_for_subscribers": True})
+            "bag": str(bag), "topics": ["/a"], "remap": ["'/a:=/moved'"], "rate": 4.0,
+            "loop": True, "wait_for_subscribers": True})   # quoted: ':=' inside a -p value
         listener.proc.wait(timeout=30)
         graph.stop(["bag_play"])
         log = listener.log()
-        assert _count(log, "moved") > 200, log           # 0.5 s per pass: several passes
+        assert _count(log, "moved") >= 450, log     # 200 per pass: the third pass was played
         bad = graph.start_node("stiffness_identification", "bag_play", name="bad_rate",
                                params={"bag": str(bag), "rate": -1.0})
         assert bad.proc.wait(timeout=30) == 2 and "rate must be > 0" in bad.log()

@@ -170,3 +170,22 @@ def test_record_play_record_gives_the_same_messages(tmp_path):
     tb = [m.log_time for m in bag_reader.scan(second, ["/joint_states"])]
     span_a, span_b = (ta[-1] - ta[0]) / 1e9, (tb[-1] - tb[0]) / 1e9
     print(f"span recorded {span_a:.3f} s, replayed {span_b:.3f} s")
+
+
+def test_best_effort_publisher_is_matched_and_its_qos_recorded(tmp_path):
+    bag = tmp_path / "be"
+    with quiet_graph(tmp_path / "logs") as graph:
+        recorder = start_recorder(graph, bag)
+        publisher = start_publisher(graph, count=300, rate=300.0, reliability="BEST_EFFORT")
+        wait_recording(recorder)
+        publisher.proc.wait(timeout=60)
+        recorder.stop()
+        log = recorder.log()
+    assert "recording /joint_states [sensor_msgs/msg/JointState] (best effort)" in log
+    counts, msgs = anyreader_messages(bag)
+    meta = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    offered = meta["topics_with_message_count"][0]["topic_metadata"]["offered_qos_profiles"]
+    assert offered[0]["reliability"] == "best_effort"
+    # best effort may drop under load, so only: something arrived, in order, no duplicates
+    seqs = [int(m.header.frame_id) for m in msgs["/joint_states"]]
+    assert 0 < len(seqs) <= 300 and seqs == sorted(set(seqs))

@@ -5,6 +5,7 @@ The controller runs P1's CASE#1 (objective offdiag, hard limit) faster than P1 s
 sim run covers P1's path: max_nullspace_speed 0.2 rad/s = 4x P1's 0.05 rad/s (0.01 rad per 0.2 s
 iteration), i.e. 10 s of sim time for 2/5 of P1's 200 iterations... see SPEED below.
 """
+import os
 import sys
 from pathlib import Path
 
@@ -19,6 +20,8 @@ from stiffness_identification.static_fit import relative_error  # noqa: E402
 pytestmark = pytest.mark.ros
 
 SPEED = 0.2     # rad/s null-space speed limit (P1: 0.05 rad/s)
+ONLINE = {"online_frequency": float(os.environ.get("ID_F", 1.0)),
+          "online_time_constant": float(os.environ.get("ID_T", 1.0))}
 RUN = 10.0      # s of sim time of null-space motion (P1: 40 s; 10 s at 4x covers P1's run)
 
 
@@ -70,9 +73,11 @@ def test_column_run_case1_exc1_within_0_01_mm_rms_of_compliance_model(tmp_path):
 
 
 def _online_series(estimates, t_start):
+    """(t, K_est, K_model): t is the time of the newest sample behind each estimate, from the
+    start of the run (its stamp is the window centroid, time_constant earlier)."""
     rows = []
     for e in estimates:
-        t = e.header.stamp.sec + 1e-9 * e.header.stamp.nanosec
+        t = e.header.stamp.sec + 1e-9 * e.header.stamp.nanosec + e.time_constant
         if e.method != "online_rls" or t < t_start or not e.model_compliance.data:
             continue
         k = matrix(e.stiffness) if e.valid else np.full((2, 2), np.nan)
@@ -86,7 +91,8 @@ def test_online_rls_follows_compliance_model_during_nullspace_motion(tmp_path):
     run = 6.0
     with bridge_and_identifier(tmp_path, controller={"max_nullspace_speed": SPEED},
                                ident_extra={"result_dir": str(tmp_path),
-                                            "model_configuration": "commanded"}) as graph, \
+                                            "model_configuration": "commanded",
+                                            **ONLINE}) as graph, \
             client_node(graph) as c:
         enable(c, False)
         estimates = c.subscribe("stiffness_estimate", StiffnessEstimate)

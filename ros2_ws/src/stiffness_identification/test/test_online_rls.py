@@ -5,7 +5,7 @@ import pytest
 
 from stiffness_identification.excitation import rotating_force
 from stiffness_identification.online_rls import (RecursiveCompliance, best_lag, forgetting_factor,
-                                                 settling_time)
+                                                 rotation_symmetrise, settling_time)
 from stiffness_identification.static_fit import relative_error
 
 K_IN = np.array([[404.93e3, -113.73e3], [-113.73e3, 71.91e3]])       # P1 CASE#1 K_x_in (N/m)
@@ -86,3 +86,21 @@ def test_settling_time_definition():
     assert settling_time(t, [np.nan, 0.0, 0.0, 0.0, 0.0], 0.05) == 1.0
     with pytest.raises(ValueError):
         RecursiveCompliance().update([np.nan, 0.0], [0.0, 0.0])
+
+
+def test_general_fit_removes_the_lag_of_the_response_to_a_rotating_force():
+    c = np.linalg.inv(K_IN)
+    sym = RecursiveCompliance(forgetting=forgetting_factor(1.0, DT))
+    gen = RecursiveCompliance(forgetting=forgetting_factor(1.0, DT), structure="general")
+    tau = 0.01                                       # 10 ms response delay (joint dampers)
+    for ti in np.arange(0.0, 4.0, DT):
+        f = rotating_force(ti, 74.0, 1.0)
+        dx = np.round(c @ rotating_force(ti - tau, 74.0, 1.0) / 3e-6) * 3e-6
+        sym.update(f, dx)
+        gen.update(f, dx)
+    assert relative_error(sym.stiffness, K_IN) > 0.03      # the lag biases a symmetric fit
+    assert relative_error(gen.stiffness, K_IN) < 1e-3
+    assert gen.phase / (2 * np.pi * 1.0) == pytest.approx(tau, rel=0.01)
+    np.testing.assert_allclose(rotation_symmetrise(c)[0], c)
+    with pytest.raises(ValueError):
+        RecursiveCompliance(m=3, structure="general")

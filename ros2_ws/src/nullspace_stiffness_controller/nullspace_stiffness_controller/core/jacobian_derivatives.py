@@ -134,20 +134,21 @@ class JacobianDerivatives:
             buf[:-1] = W.reshape(-1)
         else:
             buf = W
-        T = (self.J6.take(pl.P) * buf.take(pl.Q)) @ pl.B2     # [C U + E U_strict | -D' L]  (3, 2n)
-        return (self.J6.take(pl.X) * T).reshape(-1) @ pl.fold  # [A | Jv] . T, column sums, folded
+        dot = np.dot                                 # np.dot: less call overhead than @ on tiny arrays
+        T = dot(self.J6.take(pl.P) * buf.take(pl.Q), pl.B2)   # [C U + E U_strict | -D' L]  (3, 2n)
+        return dot((self.J6.take(pl.X) * T).reshape(-1), pl.fold)  # [A | Jv] . T, column sums, folded
 
     def second_order(self, v: np.ndarray) -> np.ndarray:
         """h(v) = sum_{k,j} v_k v_j dJ/dq_k[:, j] on the task rows (m,)."""
         pl = self.plan
         J6v = self.J6 * v
-        return ((J6v @ pl.K) @ J6v.T).reshape(-1) @ pl.vee_map   # vee of J6 (K o v v^T) J6^T
+        return np.dot(np.dot(np.dot(J6v, pl.K), J6v.T).reshape(-1), pl.vee_map)  # vee of J6 (K o vv^T) J6^T
 
     def curvature_correction(self, v: np.ndarray) -> np.ndarray:
         """-h(v)/2 (m,): the task-space correction that cancels the second-order tool motion of v."""
         pl = self.plan
         J6v = self.J6 * v
-        return ((J6v @ pl.K) @ J6v.T).reshape(-1) @ pl.vee_map_correction
+        return np.dot(np.dot(np.dot(J6v, pl.K), J6v.T).reshape(-1), pl.vee_map_correction)
 
 
 def derivative_tensor(J6: np.ndarray, rows: np.ndarray) -> np.ndarray:

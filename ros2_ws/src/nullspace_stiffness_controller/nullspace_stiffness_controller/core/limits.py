@@ -18,10 +18,11 @@ def _max_scale(base: np.ndarray, extra: np.ndarray, lo: np.ndarray, hi: np.ndarr
     s = 1.0
     pos = extra > 0.0
     neg = extra < 0.0
-    if np.any(pos):
-        s = min(s, float(np.min((hi[pos] - base[pos]) / extra[pos])))
-    if np.any(neg):
-        s = min(s, float(np.min((lo[neg] - base[neg]) / extra[neg])))
+    with np.errstate(over="ignore"):  # a subnormal extra gives +inf: no constraint, as it should
+        if np.any(pos):
+            s = min(s, float(np.min((hi[pos] - base[pos]) / extra[pos])))
+        if np.any(neg):
+            s = min(s, float(np.min((lo[neg] - base[neg]) / extra[neg])))
     return max(0.0, s)
 
 

@@ -14,8 +14,10 @@ second-order term, computed exactly from the dJ/dq the objective needs anyway:
 
     dq_P = J+ (dx + K_p (x_d - x(q)) - 1/2 sum_k dq_N,k (dJ/dq_k) dq_N)
 
-so the residual is third order (~1e-7 m per 0.01 rad step). Units: q, dq in rad; x, dx, x_d in m
-(and rad for rotation axes); dq_n_max in rad per step.
+so the residual is third order (measured over CASE#1: max drift 4.4e-8 m, against 1.1e-5 m with
+the feedback alone and 1.75e-3 m with neither). The proportional scaling (11) uses the
+uncompensated ||dq_P||. P is applied as grad - J+ (J grad), never formed. Units: q, dq in rad;
+x, dx, x_d in m (and rad for rotation axes); dq_n_max in rad per step.
 """
 from __future__ import annotations
 
@@ -26,14 +28,15 @@ import numpy as np
 
 from . import limits
 from . import scaling as scaling_mod
-from .objectives.base import Objective
+from .objectives.base import Objective, ObjectiveError
 from .robot_model import RobotModel
 
 
 @dataclass
 class StepResult:
     """dq = dq_p + dq_n [rad]; alpha the null-space gain; value/grad_norm of u at q;
-    x the task coordinates at q [m]; J the task Jacobian at q."""
+    x the task coordinates at q [m]; J the task Jacobian at q; held: why the null-space motion
+    was held (dq_n = 0, value = grad_norm = nan) because u is undefined at q, else ""."""
     dq: np.ndarray
     dq_p: np.ndarray
     dq_n: np.ndarray
@@ -42,6 +45,7 @@ class StepResult:
     grad_norm: float
     x: np.ndarray
     J: np.ndarray
+    held: str = ""
 
 
 class NullspaceStep:
@@ -89,23 +93,28 @@ class NullspaceStep:
         if dx is not None:
             cmd = cmd + np.asarray(dx, dtype=float)
         dJ = model.derivatives(J6)
-        value, grad = self.objective.evaluate(J, dJ)
-        direction = grad - Jp @ (J @ grad)       # P grad u, P = I - J+ J (never formed)
+        try:
+            value, grad = self.objective.evaluate(J, dJ)
+        except ObjectiveError as exc:              # u undefined here: primary task only
+            dq_p = Jp @ cmd
+            zero = np.zeros(model.n)
+            return StepResult(dq_p, dq_p, zero, 0.0, math.nan, math.nan, x, J, held=str(exc))
+        direction = grad - np.dot(Jp, np.dot(J, grad))   # P grad u, P = I - J+ J (never formed)
         if self.scaling == "hard_limit":
             dq_n, alpha = scaling_mod.hard_limit(direction, self.gamma, self.dq_n_max)
         else:
-            dq_n, alpha = scaling_mod.proportional(direction, Jp @ cmd, self.gamma, self.dq_n_max)
+            dq_n, alpha = scaling_mod.proportional(direction, np.dot(Jp, cmd), self.gamma, self.dq_n_max)
         if self.curvature_compensation and alpha > 0.0:
             cmd = cmd + dJ.curvature_correction(dq_n)
-        dq_p = Jp @ cmd
-        return StepResult(dq_p + dq_n, dq_p, dq_n, alpha, value, math.sqrt(grad @ grad), x, J)
+        dq_p = np.dot(Jp, cmd)
+        return StepResult(dq_p + dq_n, dq_p, dq_n, alpha, value, math.sqrt(np.dot(grad, grad)), x, J)
 
     def step_limited(self, q, x_d, dt: float, dx=None) -> StepResult:
         """step() followed by limits.saturate_step with the model's joint and speed limits."""
         r = self.step(q, x_d, dx)
         dq_p, dq_n, _, s_n = limits.saturate_step(q, r.dq_p, r.dq_n, self.model.lower,
                                                   self.model.upper, self.model.velocity_limit, dt)
-        return StepResult(dq_p + dq_n, dq_p, dq_n, r.alpha * s_n, r.value, r.grad_norm, r.x, r.J)
+        return StepResult(dq_p + dq_n, dq_p, dq_n, r.alpha * s_n, r.value, r.grad_norm, r.x, r.J, r.held)
 
 
 def scaling_names() -> tuple[str, ...]:

@@ -227,7 +227,7 @@ class RobotModel:
         below it (Nakamura & Hanafusa), so ||J+|| stays below 1/(2 lambda) at a singularity. A
         non-finite J gives J+ = 0 (no motion). LAPACK dsyev/dposv: ~3 us for a 3 x 7 J.
         """
-        JJt = J @ J.T
+        JJt = np.dot(J, J.T)
         w, _, info = lapack.dsyev(JJt, compute_v=0)
         if info != 0 or not math.isfinite(w[0]):
             return np.zeros((J.shape[1], J.shape[0]))

@@ -20,7 +20,7 @@ SCALINGS = ("hard_limit", "proportional")
 
 def hard_limit(direction: np.ndarray, gamma: float, dq_n_max: float) -> tuple[np.ndarray, float]:
     """direction = P grad u. alpha = min(gamma, dq_n_max / ||direction||) (eq 13)."""
-    norm = math.sqrt(direction @ direction)
+    norm = math.sqrt(np.dot(direction, direction))
     if norm == 0.0 or dq_n_max <= 0.0:
         return np.zeros_like(direction), 0.0
     alpha = min(gamma, dq_n_max / norm)

@@ -53,7 +53,11 @@ class Objective(ABC):
 
     @abstractmethod
     def evaluate(self, J: np.ndarray, dJ) -> tuple[float, np.ndarray]:
-        """(u, grad u) from J (m x n) and dJ/dq (a JacobianDerivatives)."""
+        """(u, grad u) from J (m x n) and dJ/dq (a JacobianDerivatives).
+
+        May raise ObjectiveError where u is undefined (e.g. K_x at a singular configuration);
+        a controller should then hold the null-space motion (dq_N = 0) and log the reason.
+        """
 
     def value_from_jacobian(self, J: np.ndarray) -> float:
         """u from J alone (no derivatives); objectives override it with a cheaper formula."""

@@ -12,6 +12,8 @@ At u = 0 (already diagonal; the norm is not differentiable there) the gradient r
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .base import Objective
@@ -29,9 +31,9 @@ class OffDiagonalObjective(Objective):
         return float(np.sqrt(0.5 * np.vdot(M, M)))
 
     def evaluate(self, J: np.ndarray, dJ) -> tuple[float, np.ndarray]:
-        KJ = self.K_xd @ J
-        M = (J.T @ KJ) * self._offdiag_mask
-        u = float(np.sqrt(0.5 * np.vdot(M, M)))
+        KJ = np.dot(self.K_xd, J)
+        M = np.dot(J.T, KJ) * self._offdiag_mask
+        u = math.sqrt(0.5 * np.vdot(M, M))
         if u == 0.0:
             return 0.0, np.zeros(J.shape[1])
-        return u, dJ.contract(KJ @ M) / u
+        return u, dJ.contract(np.dot(KJ, M)) / u

@@ -71,9 +71,19 @@ class StiffnessErrorObjective(Objective):
         return self._value_from_logs(self._log_eigs(K_x)[0])
 
     def value_from_jacobian(self, J: np.ndarray) -> float:
-        return self.distance(st.tool_stiffness(self.stiffness_model, J, self.K_q))
+        try:
+            return self.distance(st.tool_stiffness(self.stiffness_model, J, self.K_q))
+        except np.linalg.LinAlgError as exc:
+            raise ObjectiveError(f"stiffness_error undefined at a singular configuration: {exc}") from None
 
     def evaluate(self, J: np.ndarray, dJ) -> tuple[float, np.ndarray]:
+        """(u, grad u); raises ObjectiveError at a singular configuration (K_x undefined there)."""
+        try:
+            return self._evaluate(J, dJ)
+        except np.linalg.LinAlgError as exc:
+            raise ObjectiveError(f"stiffness_error undefined at a singular configuration: {exc}") from None
+
+    def _evaluate(self, J: np.ndarray, dJ) -> tuple[float, np.ndarray]:
         if self.stiffness_model == "compliance":
             WJt = np.linalg.solve(self.K_q, J.T)                # K_q^-1 J^T (n x m)
             K_x = np.linalg.inv(J @ WJt)

@@ -1,0 +1,70 @@
+"""The experiment's node graph: which processes, with which parameters (kept in step with each
+package's launch/ description). Pure orchestration through ``process_graph`` (no rclpy)."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from nullspace_stiffness_controller.process_graph import ProcessGraph
+
+READY = {
+    "bag_recorder": r"recording to",
+    "nullspace_controller": r"nullspace_controller ready",
+    "stiffness_identifier": r"stiffness_identifier ready",
+    "sim_bridge": r"sim_bridge ready",
+}
+
+
+@dataclass
+class GraphOptions:
+    """What the runner asks of the graph (SI units)."""
+    case: int = 1
+    objective: str = "offdiag"
+    speed: float = 0.0           # bridge real_time_factor: 0 = lockstep as fast as possible
+    gui: bool = False
+    nullspace_speed: float = 0.05  # rad/s (P1: 0.01 rad per 0.2 s iteration)
+    sensor_noise: float = 0.0    # m, Gaussian sigma of the emulated laser sensors
+    stiffness_model: str = "paper"
+
+
+def share(package: str, *parts: str) -> Path:
+    from ament_index_python.packages import get_package_share_directory
+    return Path(get_package_share_directory(package), *parts)
+
+
+def bridge_config(case: int) -> Path:
+    name = "sia10f_planar.yaml" if case == 1 else f"sia10f_planar_case{case}.yaml"
+    path = share("robot_sim_bridge", "config", name)
+    if not path.exists():
+        raise FileNotFoundError(f"no bridge configuration for CASE#{case}: {path}")
+    return path
+
+
+def start_recorder(graph: ProcessGraph, bag_dir: Path):
+    return graph.start_node("stiffness_identification", "bag_recorder", name="bag_recorder",
+                            params={"output": str(bag_dir)}, ready=READY["bag_recorder"],
+                            timeout=60)
+
+
+def start_controller(graph: ProcessGraph, opt: GraphOptions):
+    params = {"use_sim_time": True, "objective": opt.objective,
+              "max_nullspace_speed": opt.nullspace_speed, "stiffness_model": opt.stiffness_model}
+    return graph.start_node(
+        "nullspace_stiffness_controller", "nullspace_controller", name="nullspace_controller",
+        params_file=share("nullspace_stiffness_controller", "config", "sia10f_planar.yaml"),
+        params=params, ready=READY["nullspace_controller"], timeout=60)
+
+
+def start_identifier(graph: ProcessGraph, opt: GraphOptions):
+    return graph.start_node(
+        "stiffness_identification", "stiffness_identifier", name="stiffness_identifier",
+        params_file=share("stiffness_identification", "config", "identifier.yaml"),
+        params={"use_sim_time": True}, ready=READY["stiffness_identifier"], timeout=60)
+
+
+def start_bridge(graph: ProcessGraph, opt: GraphOptions):
+    params = {"real_time_factor": float(opt.speed), "lockstep": opt.speed == 0.0,
+              "publish_clock": True, "gui": opt.gui, "sensor_noise": opt.sensor_noise}
+    return graph.start_node("robot_sim_bridge", "sim_bridge", name="sim_bridge",
+                            params_file=bridge_config(opt.case), params=params,
+                            ready=READY["sim_bridge"], timeout=60)

@@ -7,7 +7,8 @@ Usage (after scripts/setup.sh; takes about 6 x --duration plus start-up):
 Every phase runs next to the PyBullet bridge at real_time_factor 1.0 (1 kHz physics, joint_states
 at 1 kHz) on a private loopback DDS domain, for --duration seconds:
   baseline      a bare rclpy 1 kHz timer (SingleThreadedExecutor, empty callback)
-  planar        the controller, P1's planar set-up (3 active joints, task x, y), loop_mode wall
+  planar        the controller, P1's planar set-up (3 active joints, task x, y), loop_mode wall,
+                normal scheduling (realtime_priority 0)
   planar_timer  the same controller driven by an rclpy timer instead (loop_mode timer)
   planar_rt     planar with realtime_priority 50 (SCHED_FIFO for the loop thread only)
   7dof          the controller with all 7 joints active and the full 6-D task, loop_mode wall
@@ -70,7 +71,7 @@ def start_bridge(g: ProcessGraph, seven: bool):
 
 def controller_params(phase: str) -> tuple[dict, str | None]:
     cfg = f"{share('nullspace_stiffness_controller')}/config/sia10f_planar.yaml"
-    rt = {"realtime_priority": 50} if phase.endswith("_rt") else {}
+    rt = {"realtime_priority": 50 if phase.endswith("_rt") else 0}   # the yaml asks for 10
     if phase.startswith("7dof"):
         return ({"active_joints": ["joint_s", "joint_l", "joint_e", "joint_u", "joint_r",
                                    "joint_b", "joint_t"],

@@ -9,10 +9,11 @@ from tqdm import tqdm
 
 class Progress:
     def __init__(self, total: float, enabled: bool = True):
+        self.interval = 0.5 if sys.stdout.isatty() else 5.0
         self.bar = tqdm(total=round(total, 2), unit="s", desc="null-space motion (robot time)",
                         bar_format="{desc}: {n:5.1f}/{total:.0f} s |{bar:24}| {postfix}",
                         disable=not enabled, file=sys.stdout, dynamic_ncols=True,
-                        mininterval=0.5 if sys.stdout.isatty() else 5.0)
+                        mininterval=self.interval)
         self._last = 0.0
 
     def update_to(self, t: float, state) -> None:
@@ -23,7 +24,7 @@ class Progress:
                                      f"{K[0, 1]:.0f}; {K[1, 1]:.0f}] N/mm", refresh=False)
         import time
         now = time.monotonic()
-        if now - self._last >= self.bar.mininterval:
+        if now - self._last >= self.interval:
             self._last = now
             self.bar.refresh()
 

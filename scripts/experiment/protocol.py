@@ -132,6 +132,7 @@ class Protocol:
         early at the zero crossing when a pause there is wanted."""
         t0 = self.node.now()
         self.node.enable(True)
+        self.node.record_poses = True
         stop = {"now": False}
 
         def tick(elapsed):
@@ -145,6 +146,7 @@ class Protocol:
             self.node.sleep_robot(seconds, tick)
         except _Crossing:
             pass
+        self.node.record_poses = False
         self.node.enable(False)
         self._take_states()
         return self.node.now() - t0

@@ -38,6 +38,7 @@ class RunnerNode(Node):
         self.state: ControllerState | None = None
         self.states: list[ControllerState] = []
         self.record_states = False
+        self.record_poses = False   # only while the arm moves with no identification running
         self.pose: np.ndarray | None = None
         self.poses: list[tuple[float, np.ndarray]] = []
         self.estimates: list[StiffnessEstimate] = []
@@ -64,7 +65,7 @@ class RunnerNode(Node):
         p = np.array([msg.pose.position.x, msg.pose.position.y, msg.pose.position.z])
         with self.lock:
             self.pose = p
-            if self.record_states:
+            if self.record_poses:
                 self.poses.append((self.now(), p))
 
     def _on_estimate(self, msg: StiffnessEstimate) -> None:

@@ -19,3 +19,6 @@
     state_rate: 100.0
     stiffness_filter_time: 0.5
     watchdog_timeout: 0.05
+    # real-time mode only: SCHED_FIFO 10 for the command-loop thread (falls back to normal
+    # scheduling with a warning where not permitted); see scripts/bench_controller.py
+    realtime_priority: 10

@@ -86,7 +86,9 @@ class CommandIntegrator:
     # ------------------------------------------------------------------ configuration
     def _build(self) -> None:
         s = self.settings
-        self.objective = make_objective(s.objective, self.model, self.filter.value, s.K_q)
+        options = {"stiffness_model": s.stiffness_model} if s.objective == "stiffness_error" else {}
+        self.objective = make_objective(s.objective, self.model, self.filter.value, s.K_q,
+                                        **options)
         self.stepper = NullspaceStep(self.model, self.objective, scaling=s.scaling,
                                      dq_n_max=s.max_nullspace_speed / s.rate, gamma=s.gamma,
                                      primary_gain=s.primary_gain)

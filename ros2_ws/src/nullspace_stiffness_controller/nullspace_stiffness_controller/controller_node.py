@@ -3,7 +3,8 @@
 Subscribes ``joint_states`` (sensor-data QoS), ``desired_stiffness`` (StiffnessMatrix) and
 ``tcp_target`` (PoseStamped); publishes ``joint_commands`` (JointState of the active joints) every
 cycle, ``controller_state`` at state_rate and ``/diagnostics`` at 1 Hz; service ``enable``
-(SetBool: null-space motion on/off). The maths is in :mod:`command_integrator` and ``core``.
+(SetBool: null-space motion on/off) and ``restart`` (Trigger: command nothing for 0.5 s, e.g.
+while the bridge is reset, then start again from the next joint_states). The maths is in :mod:`command_integrator` and ``core``.
 
 What drives a cycle (``loop_mode``):
 - wall: a dedicated thread with absolute-deadline sleeps (:mod:`control_loop`) at ``rate``;
@@ -26,7 +27,7 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from sensor_msgs.msg import JointState
-from std_srvs.srv import SetBool
+from std_srvs.srv import SetBool, Trigger
 from stiffness_msgs.msg import ControllerState, StiffnessMatrix
 
 from . import controller_messages as msgs
@@ -77,6 +78,7 @@ class NullspaceController(Node):
         self.create_subscription(StiffnessMatrix, "desired_stiffness", self._on_stiffness, 10)
         self.create_subscription(PoseStamped, "tcp_target", self._on_target, 10)
         self.create_service(SetBool, "enable", self._on_enable)
+        self.create_service(Trigger, "restart", self._on_restart)
         self.create_timer(1.0 / values["state_rate"], self._publish_state)
         self.create_timer(1.0, self._publish_diagnostics)
         self.loop = None
@@ -87,7 +89,6 @@ class NullspaceController(Node):
             self.create_timer(0.1, self._silence_check,
                               clock=Clock(clock_type=ClockType.STEADY_TIME))
         if self.mode == "timer":
-            self._timer_last: float | None = None
             self.create_timer(self.period, self._timer_cycle)
         if self.mode == "wall":
             self.loop = DeadlineLoop(self.period, self._wall_cycle, self.stats,
@@ -187,6 +188,15 @@ class NullspaceController(Node):
         response.success = True
         response.message = f"null-space motion {'enabled' if request.data else 'disabled'}"
         self.get_logger().info(response.message)
+        return response
+
+    def _on_restart(self, _request, response: Trigger.Response):
+        self.rt.restart()
+        self._last_stamp_cycle = None
+        self._control_started = False
+        response.success = True
+        response.message = ("restart: no commands for 0.5 s (reset the robot now), then start from "
+                            "the next joint_states (q_cmd = measured, x_d = fk(q_cmd))")
         return response
 
     # ------------------------------------------------------------------ parameters

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 import threading
+import time
 from typing import Sequence
 
 import numpy as np
@@ -24,6 +25,8 @@ from .stiffness_input import parse_stiffness
 from .watchdog import JointStateWatchdog
 
 S = ControllerState
+#: restart service: wall seconds without commands before starting again from joint_states.
+RESTART_HOLD = 0.5
 
 
 def to_time(t: float) -> Time:
@@ -68,6 +71,7 @@ class ControllerRuntime:
         self.watch_reason = "no joint_states received yet"
         self.last: CycleResult | None = None
         self.last_time = 0.0
+        self.restart_after = 0.0   # monotonic time before which no (re)start happens
 
     # ------------------------------------------------------------------ inputs
     def on_joint_states(self, names: Sequence[str], positions: Sequence[float], stamp: float,
@@ -75,7 +79,7 @@ class ControllerRuntime:
         """A joint_states message stamped ``stamp``, received at ``receipt`` (s, node clock)."""
         with self.lock:
             reason = self.watchdog.update(names, positions, receipt)
-            if not reason and self.integrator is None:
+            if not reason and self.integrator is None and time.monotonic() >= self.restart_after:
                 self._start(stamp)
 
     def _start(self, stamp: float) -> None:
@@ -91,6 +95,20 @@ class ControllerRuntime:
         self.integrator = integ
         self.log.info(f"started at t = {stamp:.9f} s: q_cmd = {integ.q_cmd.tolist()} rad, "
                       f"x_d = {integ.x_d.tolist()} m; locked {locked}")
+
+    def restart(self, hold: float = RESTART_HOLD) -> None:
+        """Forget q_cmd (and the model's lock angles) and command nothing for ``hold`` wall
+        seconds (time to reset the robot/simulation); then start again at the next complete
+        joint_states, as at start-up. K_xd and the other settings are kept."""
+        with self.lock:
+            self.restart_after = time.monotonic() + hold
+            if self.integrator is not None:
+                self.settings = self.integrator.settings
+            self.integrator = None
+            self.last = None
+            self.watchdog.invalid_reason = ""
+            self.watchdog.stamp = None
+        self.log.info(f"restart: no commands for {hold} s, then start from joint_states")
 
     def reject(self, reason: str, log: bool = True) -> None:
         self.rejection = reason

@@ -9,6 +9,7 @@ loopback) and the ``ROS_DOMAIN_ID`` of its graph, so parallel runs do not see ea
 """
 from __future__ import annotations
 
+import fcntl
 import os
 import re
 import shutil
@@ -37,6 +38,29 @@ def pick_domain_id(seed: int | None = None) -> int:
     seed = os.getpid() if seed is None else seed
     pick_domain_id.counter = getattr(pick_domain_id, "counter", 0) + 1
     return 1 + (seed * 31 + pick_domain_id.counter * 7) % MAX_DOMAIN_ID
+
+
+def reserve_domain_id(preferred: int | None = None) -> tuple[int, object]:
+    """Reserve a ROS_DOMAIN_ID on this machine: an exclusive lock on a file named after it.
+
+    Every ProcessGraph holds such a lock for its lifetime, so two graphs started by concurrent
+    test runs or experiments never share a domain (their nodes would otherwise see each other).
+    Returns (domain id, open lock file); closing the file releases the domain.
+    """
+    start = pick_domain_id() if preferred is None else int(preferred)
+    lock_dir = Path(tempfile.gettempdir())
+    for k in range(MAX_DOMAIN_ID):
+        domain = 1 + (start - 1 + k) % MAX_DOMAIN_ID
+        handle = open(lock_dir / f"nsc_ros_domain_{domain}.lock", "w")  # noqa: SIM115
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            handle.close()
+            if preferred is not None:
+                raise RuntimeError(f"ROS_DOMAIN_ID {preferred} is in use by another graph")
+            continue
+        return domain, handle
+    raise RuntimeError("no free ROS_DOMAIN_ID: every domain is held by a running graph")
 
 
 def ros_env(domain_id: int, extra: Mapping[str, str] | None = None) -> dict[str, str]:
@@ -128,7 +152,8 @@ class NodeProcess:
         return self.proc.poll() is None
 
     def log(self) -> str:
-        self._log.flush()
+        if not self._log.closed:
+            self._log.flush()
         return self.log_path.read_text(errors="replace")
 
     def log_tail(self, lines: int = 40) -> str:
@@ -179,7 +204,7 @@ class ProcessGraph:
 
     def __init__(self, domain_id: int | None = None, log_dir: str | os.PathLike | None = None,
                  extra_env: Mapping[str, str] | None = None):
-        self.domain_id = pick_domain_id() if domain_id is None else int(domain_id)
+        self.domain_id, self._domain_lock = reserve_domain_id(domain_id)
         self.log_dir = Path(log_dir) if log_dir else Path(tempfile.mkdtemp(prefix="nsc_graph_"))
         self.env = ros_env(self.domain_id, extra_env)
         self.nodes: dict[str, NodeProcess] = {}
@@ -211,8 +236,12 @@ class ProcessGraph:
         return [p for p in self.nodes.values() if not p.alive]
 
     def stop(self, names: Iterable[str] | None = None, timeout: float = 10.0) -> dict[str, int]:
+        everything = names is None
         names = list(names) if names is not None else list(reversed(list(self.nodes)))
-        return {n: self.nodes[n].stop(timeout) for n in names if n in self.nodes}
+        codes = {n: self.nodes[n].stop(timeout) for n in names if n in self.nodes}
+        if everything and not self._domain_lock.closed:
+            self._domain_lock.close()
+        return codes
 
     def __enter__(self) -> "ProcessGraph":
         return self

@@ -14,7 +14,7 @@ import re
 import numpy as np
 import pytest
 from geometry_msgs.msg import PoseStamped, WrenchStamped
-from std_srvs.srv import SetBool
+from std_srvs.srv import SetBool, Trigger
 from stiffness_msgs.msg import ControllerState, StiffnessMatrix
 
 from nullspace_stiffness_controller.core import limits, p1, simulate
@@ -258,3 +258,19 @@ def test_tcp_target_moves_the_tool(planar):
     pub.publish(bad)
     probe.wait_for(lambda: (lambda s: s if s and "is not 'base_link'" in s.status_reason
                             else None)(probe.latest("controller_state")), 60, "rejected target")
+
+
+def test_restart_after_bridge_reset(planar):
+    """restart (Trigger): no commands for 0.5 s while the bridge is reset, then q_cmd starts again
+    from the measured configuration (CASE#1's q_in) and the self-motion resumes from there."""
+    g, probe, ctl, t0, q0 = planar
+    n_started = ctl.log().count("started at")
+    assert probe.call(Trigger, "/restart", Trigger.Request()).success
+    assert probe.call(Trigger, "/reset", Trigger.Request()).success      # the bridge's reset
+    probe.wait_for(lambda: ctl.log().count("started at") > n_started, 60, "the restart")
+    m = re.findall(r"started at t = ([0-9.]+) s: q_cmd = \[([^\]]*)\]", ctl.log())[-1]
+    q_restart = np.array([float(v) for v in m[1].split(",")])
+    np.testing.assert_allclose(q_restart, p1.CASES[1].q_in, atol=1e-6)
+    s = wait_sim(probe, float(m[0]) + 0.3)
+    assert s.status == ControllerState.STATUS_OK
+    assert np.linalg.norm(np.array(s.position_command) - q_restart) > 0.01

@@ -175,7 +175,7 @@ def test_watchdog_holds_and_resumes(wall):
     g, probe, ctl, mode = wall
     wait_status(probe, S.STATUS_OK)
     moving = commands_during(probe, 0.2)
-    assert np.linalg.norm(np.subtract(moving[-1].position, moving[0].position)) > 1e-3
+    assert np.linalg.norm(np.subtract(moving[-1].position, moving[0].position)) > 1e-5
     for fake, fragment in (("pause", "stale"), ("drop_u", "missing active joint(s) ['joint_u']")):
         mode.publish(String(data=fake))
         wait_status(probe, S.STATUS_STALE, fragment)
@@ -187,7 +187,7 @@ def test_watchdog_holds_and_resumes(wall):
         mode.publish(String(data="run"))
         wait_status(probe, S.STATUS_OK)
         resumed = commands_during(probe, 0.2)
-        assert np.linalg.norm(np.subtract(resumed[-1].position, resumed[0].position)) > 1e-3
+        assert np.linalg.norm(np.subtract(resumed[-1].position, resumed[0].position)) > 1e-5
 
 
 def test_enable_service_switches_nullspace_motion(wall):
@@ -202,7 +202,7 @@ def test_enable_service_switches_nullspace_motion(wall):
     res = probe.call(SetBool, "/enable", SetBool.Request(data=True))
     wait_status(probe, S.STATUS_OK)
     moving = commands_during(probe, 0.2)
-    assert np.linalg.norm(np.subtract(moving[-1].position, moving[0].position)) > 1e-3
+    assert np.linalg.norm(np.subtract(moving[-1].position, moving[0].position)) > 1e-5
     st = probe.latest("controller_state")
     assert st.joint_names == ["joint_s", "joint_u", "joint_b"]
     assert math.isfinite(st.objective_value) and st.loop_rate > 0

@@ -120,3 +120,15 @@ def test_monitor_reports_chosen_model(model):
     np.testing.assert_allclose(mon["K_x"], paper_stiffness(model.jacobian(ci.q_cmd), p1.K_Q_P1))
     assert mon["model"] == "paper"
     np.testing.assert_array_equal(mon["K_xd"], parse_stiffness([1e5, 1e5], 2))
+
+
+def test_stiffness_error_objective_uses_the_chosen_model(model):
+    ci = make(model, objective="stiffness_error", stiffness_model="paper",
+              max_nullspace_speed=0.5, nullspace_ramp_time=0.0)
+    assert ci.objective.name == "stiffness_error"
+    u0 = ci.cycle(1e-3).value
+    for _ in range(500):
+        r = ci.cycle(1e-3)
+    assert r.value < u0                      # descending the distance of K_x (eq 8) to K_xd
+    ci.reconfigure(stiffness_model="compliance")
+    assert ci.cycle(1e-3).value != pytest.approx(r.value, rel=1e-3)   # another K_x, another u

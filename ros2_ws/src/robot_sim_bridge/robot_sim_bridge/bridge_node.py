@@ -83,10 +83,11 @@ class SimBridge(Node):
         self.add_on_set_parameters_callback(self._on_set_parameters)
         # messages are reused (only the physics thread touches them): building a new one
         # costs more than publishing it
-        self._js = JointState(name=list(self.sim.joint_names))
-        self._clock = Clock()
-        self._disp, self._pose, self._wrench = Vector3Stamped(), PoseStamped(), WrenchStamped()
-        for msg in (self._disp, self._pose, self._wrench):
+        self._msg_js = JointState(name=list(self.sim.joint_names))
+        self._msg_clock = Clock()
+        self._msg_disp, self._msg_pose = Vector3Stamped(), PoseStamped()
+        self._msg_wrench = WrenchStamped()
+        for msg in (self._msg_disp, self._msg_pose, self._msg_wrench):
             msg.header.frame_id = "base_link"
         self._warned: dict[str, float] = {}
         self._timeouts_seen = 0
@@ -139,30 +140,30 @@ class SimBridge(Node):
                 f"lock-step: no joint_commands stamped like the last joint_states within "
                 f"lockstep_timeout; stepped with the held command ({self._timeouts_seen} "
                 f"time-outs so far)", throttle_duration_sec=2.0)
-        js = self._js
+        js = self._msg_js
         _stamp(js, s.stamp_ns)
         js.position, js.velocity, js.effort = s.q.tolist(), s.qd.tolist(), s.tau.tolist()
         self.pub_js.publish(js)
         if self.pub_clock is not None:
-            clock = self._clock
+            clock = self._msg_clock
             clock.clock.sec, clock.clock.nanosec = divmod(s.stamp_ns, 1_000_000_000)
             self.pub_clock.publish(clock)
         if s.step % self.sensor_every == 0:
             reading, saturated = self.sensor.read(s.tcp_position)
-            msg = self._disp
+            msg = self._msg_disp
             _stamp(msg, s.stamp_ns)
             msg.vector.x, msg.vector.y, msg.vector.z = reading.tolist()
             self.pub_disp.publish(msg)
             if saturated:
                 self.warn("laser sensor saturated (|d| > sensor_range/2)")
         if s.step % self.pose_every == 0:
-            pose = self._pose
+            pose = self._msg_pose
             _stamp(pose, s.stamp_ns)
             p, o = pose.pose.position, pose.pose.orientation
             p.x, p.y, p.z = s.tcp_position.tolist()
             o.x, o.y, o.z, o.w = s.tcp_orientation.tolist()
             self.pub_pose.publish(pose)
-            w = self._wrench
+            w = self._msg_wrench
             _stamp(w, s.stamp_ns)
             f, m = w.wrench.force, w.wrench.torque
             f.x, f.y, f.z = s.force.tolist()

@@ -19,7 +19,7 @@ class Probe:
 
     def __init__(self, domain_id: int):
         import rclpy
-        from geometry_msgs.msg import Vector3Stamped, WrenchStamped
+        from geometry_msgs.msg import PoseStamped, Vector3Stamped, WrenchStamped
         from rclpy.executors import SingleThreadedExecutor
         from sensor_msgs.msg import JointState
 
@@ -37,6 +37,11 @@ class Probe:
         # reliable (a sensor-data reader works too): a test must not lose samples it counts
         self.node.create_subscription(JointState, "joint_states", self._js, 100)
         self.node.create_subscription(Vector3Stamped, "tcp_displacement", self._disp, 10)
+        self.latest_msgs: dict = {}
+        for topic, mtype in (("tcp_pose", PoseStamped), ("applied_wrench", WrenchStamped)):
+            self.node.create_subscription(mtype, topic,
+                                          lambda m, t=topic: self.latest_msgs.__setitem__(t, m),
+                                          10)
         self.pub_cmd = self.node.create_publisher(JointState, "joint_commands", 10)
         self.pub_wrench = self.node.create_publisher(WrenchStamped, "external_wrench", 10)
         self.executor = SingleThreadedExecutor(context=self.ctx)
@@ -119,9 +124,9 @@ class Probe:
             return
         self._closed = True
         self.executor.shutdown()
+        self._thread.join(5.0)
         self.node.destroy_node()
         self.ctx.try_shutdown()
-        self._thread.join(5.0)
 
 
 @pytest.fixture

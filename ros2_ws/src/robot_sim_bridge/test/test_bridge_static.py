@@ -9,6 +9,7 @@ from nullspace_stiffness_controller.core import p1, stiffness
 
 LOCKED = {1: math.pi / 2, 2: -math.pi / 2, 4: 0.0, 6: 0.0}  # L, E, R, T (joint_states order)
 SENSOR_RES = 3e-6
+TCP_CASE1 = np.array([0.7340415705, -0.0901091696])  # tcp at CASE#1 q_in, unloaded (m)
 
 
 def _lock_error(probe, since_ns: int) -> float:
@@ -52,4 +53,12 @@ def test_static_stiffness_from_laser_sensor_and_rigid_locks(bridge):
         assert err < 0.02
         assert lock_err < 1e-6
         assert abs(d.vector.z) <= SENSOR_RES  # the tool stays in its plane
+        w = probe.latest_msgs["applied_wrench"]
+        assert w.header.frame_id == "base_link"
+        assert [w.wrench.force.x, w.wrench.force.y, w.wrench.force.z] == [force[0], force[1], 0.0]
+        pose = probe.latest_msgs["tcp_pose"]
+        p = np.array([pose.pose.position.x, pose.pose.position.y, pose.pose.position.z])
+        assert pose.header.frame_id == "base_link"
+        # the pose moved by what the sensor read (the sensor quantises to 3 um)
+        assert p[:2] - TCP_CASE1 == pytest.approx(dx, abs=SENSOR_RES)
     assert proc.alive

@@ -4,8 +4,10 @@
 
 Topics (default: every topic with a publisher) are discovered by name and type every
 ``discovery_period`` s and subscribed with ``raw=True`` with a QoS that matches their
-publishers. Callbacks only enqueue ``(topic, bytes, receive time)``; a writer thread owns the
-:class:`BagWriter` (so the executor never waits on the disk) and flushes every
+publishers. Callbacks only enqueue ``(topic, bytes, times)`` -- log time = DDS reception time,
+publish time = the publisher's send time (rmw message info), as rosbag2 records them -- and
+drain a subscription's backlog directly (up to MAX_DRAIN per callback); a writer thread owns
+the :class:`BagWriter` (so the executor never waits on the disk) and flushes every
 ``flush_period`` s. SIGINT/SIGTERM finalise the file; after SIGKILL every flushed chunk is
 readable (see bag_reader.reindex). Parameters of every node and the run information go into
 MCAP metadata records (``parameters:<node>``, ``run_info``).
@@ -32,6 +34,8 @@ from .bag_format import BagFormatError, QosSpec
 from .bag_writer import BagWriter, now_ns
 from .param_snapshot import ParameterSnapshots
 
+#: Messages taken directly per executor callback when a subscription has a backlog.
+MAX_DRAIN = 256
 _STOP = object()
 _FLUSH = object()
 
@@ -154,11 +158,22 @@ class BagRecorder(Node):
                          durability=DurabilityPolicy(spec.durability))
         put = self.worker.queue.put
 
-        def on_message(data: bytes) -> None:
-            stamp = now_ns()
+        def record(data: bytes, info: dict) -> None:
             self.received += 1
-            publish = recording.header_stamp_ns(data) if with_header else None
-            put(("write", (topic, data, stamp, publish or stamp)))
+            log, publish = recording.message_times(info, data, with_header, now_ns())
+            put(("write", (topic, data, log, publish)))
+
+        def on_message(data: bytes, info: dict) -> None:
+            record(data, info)
+            # drain what else is waiting: the executor's per-message overhead, not the disk,
+            # is what limits a Python recorder at several kHz
+            sub = self.subs.get(topic)
+            for _ in range(MAX_DRAIN if sub is not None else 0):
+                with sub.handle:
+                    taken = sub.handle.take_message(sub.msg_type, True)
+                if taken is None:
+                    break
+                record(*taken)
         put(("add_topic", (topic, type_name, offered, definition)))
         self.subs[topic] = self.create_subscription(cls, topic, on_message, qos, raw=True)
         self.get_logger().info(f"recording {topic} [{type_name}] "

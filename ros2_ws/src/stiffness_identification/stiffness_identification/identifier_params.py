@@ -64,8 +64,10 @@ SPECS = [
     # online RLS
     Spec("online_excitation", "rotating", "online force pattern: rotating or alternating"),
     Spec("online_force", 74.0, "magnitude of the online excitation (N)", 0.0, 1e4),
-    Spec("online_frequency", 2.0, "rotation / alternation frequency (Hz)", 1e-3, 100.0),
-    Spec("online_time_constant", 0.25, "RLS forgetting time constant T (s): its lag", 1e-3, 1e3),
+    Spec("online_frequency", 1.0, "rotation / alternation frequency (Hz); keep well below the "
+         "arm's first mode (~12 Hz here)", 1e-3, 100.0),
+    Spec("online_time_constant", 1.0, "RLS forgetting time constant T (s): its lag; estimates are "
+         "stamped T behind their newest sample", 1e-3, 1e3),
     Spec("online_publish_rate", 20.0, "stiffness_estimate rate of the online method (Hz)", 0.1, 1e3),
 ]
 SPEC_BY_NAME = {s.name: s for s in SPECS}

@@ -22,6 +22,13 @@ the angle φ that makes G R(φ) symmetric is tan φ = (G12 − G21)/(G11 + G22),
 C_x = sym(G R(φ)), τ = φ/ω. (Inertia gives C_x(ω) = (K − ω² M)⁻¹ and cannot be separated from
 C_x at one frequency: keep ω well below the arm's first mode.)
 
+Rate term (``rate_term=True``, the node's choice): the one-lag correction above assumes every mode
+lags equally; with joint dampers the response at ω is A F + B F_q, with A ≈ C_x and B ≈ −ω C_x D C_x
+both symmetric and F_q the force a quarter period earlier (Ḟ/ω). A rotation in one sense only
+cannot tell A from B (6 unknowns, 4 equations), but reversing the sense of rotation flips F_q and
+makes both identifiable: δx = C_x F + E Ḟ + b, E symmetric (m·s/N), with the excitation reversing
+its sense every period (:class:`~stiffness_identification.excitation.SmoothRotation`).
+
 Internally y is in units of ``displacement_scale`` and F of ``force_scale`` so that θ is O(1).
 """
 from __future__ import annotations
@@ -63,7 +70,8 @@ class RecursiveCompliance:
 
     def __init__(self, m: int = 2, forgetting: float = 0.999, fit_offset: bool = True,
                  force_scale: float = 74.0, displacement_scale: float = 1e-4,
-                 initial_covariance: float = 1e3, structure: str = "symmetric"):
+                 initial_covariance: float = 1e3, structure: str = "symmetric",
+                 rate_term: bool = False, rate_scale: float = 0.01):
         if not 0.0 < forgetting <= 1.0:
             raise ValueError(f"forgetting factor must be in (0, 1], got {forgetting}")
         self.m = m
@@ -76,7 +84,10 @@ class RecursiveCompliance:
         self.structure = structure
         self._basis = symmetric_basis(m) if structure == "symmetric" else general_basis(m)
         self.p_c = len(self._basis)
-        self.n_par = self.p_c + (m if fit_offset else 0)
+        self.rate_term = bool(rate_term)
+        self.rs = float(rate_scale)          # s: Ḟ is scaled by rate_scale / force_scale
+        self._rate_basis = symmetric_basis(m) if self.rate_term else []
+        self.n_par = self.p_c + len(self._rate_basis) + (m if fit_offset else 0)
         self.p0 = float(initial_covariance)
         self.reset()
 
@@ -86,18 +97,22 @@ class RecursiveCompliance:
         self.P = self.p0 * np.eye(self.n_par)
         self.count = 0
 
-    def regressor(self, force) -> np.ndarray:
-        """Φ (m, n_par) for a force (N), in the scaled units."""
+    def regressor(self, force, force_rate=None) -> np.ndarray:
+        """Φ (m, n_par) for a force (N) and, with the rate term, its rate Ḟ (N/s); scaled units."""
         f = np.asarray(force, dtype=float) / self.fs
         cols = [e @ f for e in self._basis]
+        if self.rate_term:
+            fd = np.zeros(self.m) if force_rate is None else \
+                np.asarray(force_rate, dtype=float) * self.rs / self.fs
+            cols += [e @ fd for e in self._rate_basis]
         if self.fit_offset:
             cols += list(np.eye(self.m))
         return np.column_stack(cols)
 
-    def update(self, force, displacement) -> np.ndarray:
-        """One RLS step with a force (N) and the displacement it produced (m); returns the
-        prediction error y − Φθ before the update (m)."""
-        phi = self.regressor(force)
+    def update(self, force, displacement, force_rate=None) -> np.ndarray:
+        """One RLS step with a force (N), its rate (N/s; rate term only) and the displacement it
+        produced (m); returns the prediction error y − Φθ before the update (m)."""
+        phi = self.regressor(force, force_rate)
         y = np.asarray(displacement, dtype=float) / self.ds
         if not (np.all(np.isfinite(phi)) and np.all(np.isfinite(y))):
             raise ValueError("force and displacement must be finite")
@@ -122,6 +137,14 @@ class RecursiveCompliance:
         if self.structure == "general":
             return rotation_symmetrise(self.matrix)[0]
         return self.matrix
+
+    @property
+    def rate_coefficient(self) -> np.ndarray:
+        """E (m·s/N) of the rate term (zeros without it); −E C_x⁻¹ ≈ the response lag (s)."""
+        if not self.rate_term:
+            return np.zeros((self.m, self.m))
+        th = self.theta[self.p_c:self.p_c + len(self._rate_basis)]
+        return sum(t * e for t, e in zip(th, self._rate_basis)) * self.ds * self.rs / self.fs
 
     @property
     def phase(self) -> float:

@@ -2,8 +2,10 @@
 with the force the bridge reported applying at that instant (zero-order hold on applied_wrench,
 so the pairing has no publication lag), and keeps the history for the report.
 
-A rotating excitation is fitted with the general structure and its lag removed (online_rls);
-``lag`` = φ/ω is the response delay that this removed (s).
+Samples within ``step_hold`` s after a force jump above ``max_step`` N are skipped (counted in
+``skipped``). A rotating excitation (reversing its sense every turn) is fitted with the rate term
+of online_rls, Ḟ taken over ``rate_window`` s of the applied force; ``lag`` is the response delay
+that term absorbed (s).
 
 Validity of the running estimate: at least one excitation period and one time constant T have
 passed since the start (every direction excited, the initial prior forgotten), and the RLS
@@ -26,14 +28,33 @@ def pair_zoh(t, t_force, forces) -> np.ndarray | None:
     return np.asarray(forces)[i]
 
 
+def after_steps(t, t_force, forces, max_step: float, hold: float) -> np.ndarray:
+    """True for the times within ``hold`` s after a jump of the applied force larger than
+    ``max_step`` (N): the excitation is meant to be smooth, and a jump (a late wrench update under
+    load) rings the arm, which a quasi-static fit must not see."""
+    t = np.asarray(t, dtype=float)
+    forces = np.asarray(forces, dtype=float)
+    if len(t_force) < 2:
+        return np.zeros(t.size, dtype=bool)
+    jumps = np.asarray(t_force)[1:][np.linalg.norm(np.diff(forces, axis=0), axis=1) > max_step]
+    if jumps.size == 0:
+        return np.zeros(t.size, dtype=bool)
+    i = np.searchsorted(jumps, t, side="right") - 1
+    last = np.where(i >= 0, jumps[np.clip(i, 0, None)], -np.inf)
+    return t - last < hold
+
+
 class OnlineRun:
     def __init__(self, m: int, t0: float, time_constant: float, sample_period: float,
                  period: float, force_scale: float, max_condition: float = 1e4,
-                 rotating: bool = True):
+                 rotating: bool = True, max_step: float = 10.0, step_hold: float = 0.05,
+                 rate_window: float = 0.02):
         self.rls = RecursiveCompliance(m=m, forgetting=forgetting_factor(time_constant, sample_period),
-                                       force_scale=max(force_scale, 1e-9),
-                                       structure="general" if rotating else "symmetric")
-        self.omega = 2.0 * np.pi / period if rotating else 0.0
+                                       force_scale=max(force_scale, 1e-9), rate_term=rotating)
+        self.rate_window = rate_window
+        self.max_step = max_step
+        self.step_hold = step_hold
+        self.skipped = 0
         self.t0 = t0
         self.T = time_constant
         self.period = period
@@ -58,17 +79,26 @@ class OnlineRun:
         f = pair_zoh(t, t_force, forces)
         if f is None:
             return 0
-        a = 0.01
-        for fi, di in zip(f, dx):
-            err = self.rls.update(fi, di)
-            self.noise2 = (1 - a) * self.noise2 + a * float(np.mean(err ** 2))
+        quiet = ~after_steps(t, t_force, forces, self.max_step, self.step_hold)
+        self.skipped += int((~quiet).sum())
         self.last_t = float(t[-1])
+        # Ḟ over the last rate_window s of the piecewise-constant applied force (rate term)
+        f_back = pair_zoh(t - self.rate_window, t_force, forces)
+        rates = (f - f_back) / self.rate_window if f_back is not None else np.zeros_like(f)
+        t, f, dx, rates = t[quiet], f[quiet], dx[quiet], rates[quiet]
+        a = 0.01
+        for fi, di, ri in zip(f, dx, rates):
+            err = self.rls.update(fi, di, ri)
+            self.noise2 = (1 - a) * self.noise2 + a * float(np.mean(err ** 2))
         return int(t.size)
 
     @property
     def lag(self) -> float:
-        """Response delay behind the rotating force (s): φ/ω; 0 for the alternating one."""
-        return self.rls.phase / self.omega if self.omega else 0.0
+        """Response delay behind the force (s): −tr(E C_x⁻¹)/m of the rate term (0 without)."""
+        k = self.rls.stiffness
+        if k is None or not self.rls.rate_term:
+            return 0.0
+        return float(-np.trace(self.rls.rate_coefficient @ k) / self.rls.m)
 
     @property
     def noise(self) -> float:
@@ -77,10 +107,10 @@ class OnlineRun:
 
     def validity(self, now: float) -> tuple[bool, str]:
         elapsed = now - self.t0
-        warm = max(self.period, self.T)
+        warm = max(2.0 * self.period, self.T)
         if elapsed < warm:
-            return False, (f"warming up: {elapsed:.3g} s of {warm:.3g} s (one excitation period "
-                           "and one time constant)")
+            return False, (f"warming up: {elapsed:.3g} s of {warm:.3g} s (a turn each way and "
+                           "one time constant)")
         cond = self.rls.condition
         if not cond <= self.max_condition:
             return False, (f"excitation not spanning the task axes: RLS covariance condition "

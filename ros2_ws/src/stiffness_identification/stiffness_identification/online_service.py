@@ -8,7 +8,7 @@ import numpy as np
 from std_srvs.srv import Trigger
 
 from .estimate_msg import online_estimate
-from .excitation import alternating_force, rotating_force
+from .excitation import SmoothRotation, alternating_force
 from .online_run import OnlineRun
 from .procedures import ProcedureError, zero_reference
 from .results import save_online
@@ -29,7 +29,7 @@ class OnlineService:
         p = self.node.p
         mag, freq = p["online_force"], p["online_frequency"]
         if p["online_excitation"] == "rotating":
-            return lambda t: rotating_force(t - t0, mag, freq)
+            return SmoothRotation(mag, freq, t0, reverse=True)
         ramp = min(0.1, 0.2 / freq)
         return lambda t: alternating_force(t - t0, mag, freq, ramp)
 
@@ -118,6 +118,6 @@ class OnlineService:
         res.success = k is not None
         res.message = (f"{run.rls.count} samples over {run.last_t - run.t0:.2f} s; last K_x = "
                        f"{np.round(k, 1).tolist() if k is not None else None} N/m; response lag "
-                       f"{run.lag * 1e3:.2f} ms (removed)")
+                       f"{run.lag * 1e3:.2f} ms (removed); {run.skipped} samples skipped after force jumps")
         node.get_logger().info(f"online/stop: {res.message}")
         return res

@@ -82,6 +82,22 @@ def header_stamp_ns(data: bytes) -> int | None:
     return stamp if stamp > 0 else None
 
 
+def message_times(info: dict | None, data: bytes, with_header: bool, now: int
+                  ) -> tuple[int, int]:
+    """(log_time, publish_time) in ns since the epoch of a received message.
+
+    log_time: the DDS reception time (``received_timestamp`` of the rmw message info), else
+    ``now``; publish_time: the publisher's send time (``source_timestamp``, what rosbag2 stores),
+    else the header stamp for a message that starts with a Header, else log_time.
+    """
+    info = info or {}
+    log = int(info.get("received_timestamp") or 0) or int(now)
+    publish = int(info.get("source_timestamp") or 0)
+    if not publish and with_header:
+        publish = header_stamp_ns(data) or 0
+    return log, publish or log
+
+
 def git_revision(start: str | os.PathLike | None = None) -> str:
     """``git describe --always --dirty`` of the checkout holding ``start`` (or the project root
     from NSC_ROOT, or the working directory); 'unknown' outside a git checkout."""

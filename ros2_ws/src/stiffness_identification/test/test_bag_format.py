@@ -162,6 +162,13 @@ def test_recording_helpers():
         "rcl_interfaces/msg/ParameterEvent"))
     assert not recording.starts_with_header("uint8 A = 1\nfloat64 x\n")
     assert recording.header_stamp_ns(_joint_state(1500)) == 1001 * 10**9 + 500 * 10**6
+    data = _joint_state(1500)
+    info = {"received_timestamp": 7, "source_timestamp": 5}
+    assert recording.message_times(info, data, True, 9) == (7, 5)
+    assert recording.message_times({}, data, True, 9) == (9, 1001 * 10**9 + 500 * 10**6)
+    assert recording.message_times(None, data, False, 9) == (9, 9)
+    assert recording.user_args(["x", "/a", "--ros-args", "-p", "a:=1", "--", "-o", "b:=c"]) == \
+        ["/a", "-o", "b:=c"]
 
 
 def test_playback_schedule():

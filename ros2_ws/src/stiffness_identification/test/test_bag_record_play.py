@@ -180,7 +180,7 @@ def test_best_effort_publisher_is_matched_and_its_qos_recorded(tmp_path):
         wait_recording(recorder)
         publisher.proc.wait(timeout=60)
         recorder.stop()
-        log = recorder.log()
+        log = recorder.log_path.read_text()   # NodeProcess.log() flushes the closed file
     assert "recording /joint_states [sensor_msgs/msg/JointState] (best effort)" in log
     counts, msgs = anyreader_messages(bag)
     meta = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]

@@ -1,11 +1,13 @@
 """Identification during null-space motion (P1 Figs 12-13, and the online RLS) with the real
-bridge, null-space controller and identifier processes, lock-step on sim time.
+bridge, null-space controller and identifier processes, the bridge lock-stepped with the
+controller on sim time (the controller node, not a scripted joint path, moves the arm).
 
 The controller runs P1's CASE#1 (objective offdiag, hard limit) faster than P1 so that a short
 sim run covers P1's path: max_nullspace_speed 0.2 rad/s = 4x P1's 0.05 rad/s (0.01 rad per 0.2 s
-iteration), i.e. 10 s of sim time for 2/5 of P1's 200 iterations... see SPEED below.
+iteration), so 10 s of sim time cover P1's 40 s run. The online run uses 0.1 rad/s (2x P1) for
+7 s and the identifier's configured excitation (config/identifier.yaml: 74 N rotating at 1 Hz,
+reversing every turn, RLS time constant 1 s).
 """
-import os
 import sys
 from pathlib import Path
 
@@ -20,8 +22,9 @@ from stiffness_identification.static_fit import relative_error  # noqa: E402
 pytestmark = pytest.mark.ros
 
 SPEED = 0.2     # rad/s null-space speed limit (P1: 0.05 rad/s)
-ONLINE = {"online_frequency": float(os.environ.get("ID_F", 1.0)),
-          "online_time_constant": float(os.environ.get("ID_T", 1.0))}
+import os  # noqa: E402
+ONLINE_EXTRA = {"online_time_constant": float(os.environ["ID_T"])} if "ID_T" in os.environ else {}
+ONLINE_SPEED = 0.1   # rad/s during the online run (2x P1)
 RUN = 10.0      # s of sim time of null-space motion (P1: 40 s; 10 s at 4x covers P1's run)
 
 
@@ -88,11 +91,12 @@ def _online_series(estimates, t_start):
 
 def test_online_rls_follows_compliance_model_during_nullspace_motion(tmp_path):
     from stiffness_msgs.msg import StiffnessEstimate
-    run = 6.0
-    with bridge_and_identifier(tmp_path, controller={"max_nullspace_speed": SPEED},
+    run = 7.0
+    speed = ONLINE_SPEED
+    with bridge_and_identifier(tmp_path, controller={"max_nullspace_speed": speed},
                                ident_extra={"result_dir": str(tmp_path),
                                             "model_configuration": "commanded",
-                                            **ONLINE}) as graph, \
+                                            **ONLINE_EXTRA}) as graph, \
             client_node(graph) as c:
         enable(c, False)
         estimates = c.subscribe("stiffness_estimate", StiffnessEstimate)
@@ -111,15 +115,19 @@ def test_online_rls_follows_compliance_model_during_nullspace_motion(tmp_path):
     err = np.array([relative_error(k, m) if np.isfinite(k[0, 0]) else np.inf
                     for k, m in zip(k_est, k_mod)])
     ts = settling_time(t, err, 0.05)
-    print('[online] t/err', [(round(a, 2), round(b, 4)) for a, b in zip(t[::5], err[::5])])
+    print("[online] error (%) every 0.5 s:", " ".join(
+        f"{ti:.1f}:{e * 100:.1f}" for ti, e in zip(t, err) if np.isfinite(e) and abs(ti * 2 - round(ti * 2)) < 0.026))
     after = t >= ts
+    # residual lag of the (centroid-stamped) estimate behind the model
     lag, lag_rms = best_lag(t[valid], k_est[valid], k_mod[valid], max_lag=1.0)
     change = relative_error(k_mod[-1], k_mod[0])
     print(f"[online] settling time (error <= 5 % of the largest model entry from then on): "
           f"{ts:.2f} s; error after it: max {err[after].max() * 100:.2f} %, "
-          f"mean {err[after].mean() * 100:.2f} %; lag {lag:.3f} s; model K_x changed by "
+          f"mean {err[after].mean() * 100:.2f} %; residual lag {lag:.3f} s (stamp = newest sample "
+          f"- time constant); model K_x changed by "
           f"{change * 100:.0f} % of its largest entry during the run")
-    assert np.isfinite(ts) and ts < 2.0
+    # valid from 2 s on (a turn each way); settled soon after
+    assert np.isfinite(ts) and ts < 4.0
     assert err[after].max() <= 0.05
-    assert change > 0.3          # the arm moved: K_x changed a lot while being tracked
-    assert 0.0 <= lag < 0.6
+    assert change > 0.2          # the arm moved: K_x changed a lot while being tracked
+    assert lag < 0.3             # the stamp (window centroid) carries the RLS lag: little is left

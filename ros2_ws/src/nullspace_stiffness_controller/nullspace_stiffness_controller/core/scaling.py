@@ -30,10 +30,10 @@ def hard_limit(direction: np.ndarray, gamma: float, dq_n_max: float) -> tuple[np
 def proportional(direction: np.ndarray, dq_p: np.ndarray, gamma: float,
                  dq_n_max: float = math.inf) -> tuple[np.ndarray, float]:
     """alpha = gamma ||dq_P|| / ||direction|| (eq 11), then the hard limit (13) if dq_n_max < inf."""
-    norm = math.sqrt(direction @ direction)
+    norm = math.sqrt(np.dot(direction, direction))
     if norm == 0.0:
         return np.zeros_like(direction), 0.0
-    alpha = gamma * math.sqrt(dq_p @ dq_p) / norm
+    alpha = gamma * math.sqrt(np.dot(dq_p, dq_p)) / norm
     if alpha * norm > dq_n_max:
         alpha = dq_n_max / norm
     return -alpha * direction, alpha

@@ -27,8 +27,8 @@ class OffDiagonalObjective(Objective):
         self._offdiag_mask = 1.0 - np.eye(self.model.n)
 
     def value_from_jacobian(self, J: np.ndarray) -> float:
-        M = (J.T @ self.K_xd @ J) * self._offdiag_mask
-        return float(np.sqrt(0.5 * np.vdot(M, M)))
+        M = np.dot(J.T, np.dot(self.K_xd, J)) * self._offdiag_mask
+        return math.sqrt(0.5 * np.vdot(M, M))
 
     def evaluate(self, J: np.ndarray, dJ) -> tuple[float, np.ndarray]:
         KJ = np.dot(self.K_xd, J)

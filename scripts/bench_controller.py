@@ -13,6 +13,7 @@ at 1 kHz) on a private loopback DDS domain, for --duration seconds:
   planar_rt     planar with realtime_priority 50 (SCHED_FIFO for the loop thread only)
   7dof          the controller with all 7 joints active and the full 6-D task, loop_mode wall
   7dof_rt       7dof with realtime_priority 50
+Then, in this process without ROS, the bare cost of one control cycle (planar and 7-DoF).
 Figures per phase: mean command rate (cycles / elapsed), period p50/p99/max, cycle compute time
 p50/p99 (the controller's own cumulative histograms from /diagnostics; the baseline's from the
 timer callback), and the command rate seen by a subscriber in this process (lossy best-effort
@@ -185,6 +186,36 @@ def diag_values(d) -> dict:
     return out
 
 
+def compute_only(n: int = 20000) -> dict[str, tuple[float, float, float]]:
+    """In-process cost of one control cycle (CommandIntegrator.cycle: null-space step, limits,
+    K_xd filter), no ROS: p50/p99/max in s, planar and 7-DoF, n cycles each at 1 kHz steps."""
+    import numpy as np
+
+    from nullspace_stiffness_controller.command_integrator import (CommandIntegrator,
+                                                                   ControlSettings)
+    from nullspace_stiffness_controller.core import p1
+    from nullspace_stiffness_controller.core.robot_model import RobotModel
+
+    m7 = RobotModel.from_urdf(None, "tcp", ("x", "y", "z", "rx", "ry", "rz"), {})
+    setups = {
+        "planar": (p1.planar_model(), p1.K_Q_P1, p1.K_XD_P1, p1.CASES[1].q_in),
+        "7dof": (m7, np.diag([4.92e4, 4.92e4, 1.84e4, 1.84e4, 5.5e3, 5.5e3, 5.5e3]),
+                 np.diag([1e5, 1e5, 1e5, 1e4, 1e4, 1e4]), np.array(Q7)),
+    }
+    out = {}
+    for name, (model, K_q, K_xd, q0) in setups.items():
+        ci = CommandIntegrator(model, ControlSettings(K_q=K_q, K_xd=K_xd, max_nullspace_speed=0.05))
+        ci.start(q0)
+        times = np.empty(n)
+        for i in range(n):
+            t = time.perf_counter()
+            ci.cycle(1e-3)
+            times[i] = time.perf_counter() - t
+        out[name] = (float(np.quantile(times, 0.5)), float(np.quantile(times, 0.99)),
+                     float(times.max()))
+    return out
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("--duration", type=float, default=30.0, help="seconds per phase (>= 30)")
@@ -200,6 +231,10 @@ def main() -> int:
           f"at real_time_factor 1.0 ({os.cpu_count()} cores, load {os.getloadavg()[0]:.2f})")
     print(f"{'phase':<13} {'rate Hz':>9} {'err %':>6} {'period p50/p99/max us':>22} "
           f"{'compute p50/p99 us':>19} {'received Hz':>11} {'overruns':>8} status")
+    cpu = compute_only()
+    print("compute only (CommandIntegrator.cycle in this process, no ROS, 20000 cycles): " +
+          ", ".join(f"{k} p50/p99/max {v[0] * 1e6:.1f}/{v[1] * 1e6:.1f}/{v[2] * 1e6:.0f} us"
+                    for k, v in cpu.items()))
     for phase, r in results.items():
         err = 100.0 * (r["rate"] - 1000.0) / 1000.0
         print(f"{phase:<13} {r['rate']:9.2f} {err:6.2f} "

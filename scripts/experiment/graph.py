@@ -25,6 +25,8 @@ class GraphOptions:
     nullspace_speed: float = 0.05  # rad/s (P1: 0.01 rad per 0.2 s iteration)
     sensor_noise: float = 0.0    # m, Gaussian sigma of the emulated laser sensors
     stiffness_model: str = "paper"
+    identify_settle: float = 0.4   # s after each force change (the joint modes settle in ~0.2 s)
+    identify_average: float = 0.3  # s of averaging per excitation (300 samples at 1 kHz)
 
 
 def share(package: str, *parts: str) -> Path:
@@ -59,12 +61,17 @@ def start_identifier(graph: ProcessGraph, opt: GraphOptions):
     return graph.start_node(
         "stiffness_identification", "stiffness_identifier", name="stiffness_identifier",
         params_file=share("stiffness_identification", "config", "identifier.yaml"),
-        params={"use_sim_time": True}, ready=READY["stiffness_identifier"], timeout=60)
+        params={"use_sim_time": True, "settle_time": opt.identify_settle,
+                "average_time": opt.identify_average},
+        ready=READY["stiffness_identifier"], timeout=60)
 
 
 def start_bridge(graph: ProcessGraph, opt: GraphOptions):
-    params = {"real_time_factor": float(opt.speed), "lockstep": opt.speed == 0.0,
-              "publish_clock": True, "gui": opt.gui, "sensor_noise": opt.sensor_noise}
+    # Always lock-stepped to the controller (deterministic: every command acts on the step it
+    # answers); real_time_factor paces it (1 = real time, 0 = as fast as the graph can go).
+    # The online (RLS) method pairs every displacement sample with the applied force: 1 kHz.
+    params = {"real_time_factor": float(opt.speed), "lockstep": True, "publish_clock": True,
+              "gui": opt.gui, "sensor_noise": opt.sensor_noise, "pose_rate": 1000.0}
     return graph.start_node("robot_sim_bridge", "sim_bridge", name="sim_bridge",
                             params_file=bridge_config(opt.case), params=params,
                             ready=READY["sim_bridge"], timeout=60)

@@ -27,8 +27,6 @@ class ProtocolOptions:
     excitation: str = "exc1"
     duration: float = 40.0      # s of robot time with null-space motion (P1: 200 x 0.2 s)
     settle: float = 0.5         # s before the first identification
-    identify_settle: float = 0.4   # s after each force change of a static identification
-    identify_average: float = 0.3  # s of averaging per excitation
     pause_at_crossing: bool = True
 
 
@@ -71,7 +69,7 @@ class Protocol:
 
     def identify(self, moment: str) -> None:
         self.log(f"static identification ({moment})")
-        est = self.node.identify(self.opt.identify_settle, self.opt.identify_average)
+        est = self.node.identify()  # the identifier's settle_time / average_time
         K = np.reshape(est.stiffness.data, (2, 2))
         self.rec.identified[moment] = K
         self.rec.estimates[moment] = {

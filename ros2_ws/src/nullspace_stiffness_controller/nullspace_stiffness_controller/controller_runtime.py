@@ -99,9 +99,12 @@ class ControllerRuntime:
     def restart(self, hold: float = RESTART_HOLD) -> None:
         """Forget q_cmd (and the model's lock angles) and command nothing for ``hold`` wall
         seconds (time to reset the robot/simulation); then start again at the next complete
-        joint_states, as at start-up. K_xd and the other settings are kept."""
+        joint_states, as at start-up. K_xd and the other settings are kept; an error and the
+        last rejection are cleared."""
         with self.lock:
             self.restart_after = time.monotonic() + hold
+            self.error = ""          # a restart is also the way out of STATUS_ERROR
+            self.rejection = ""
             if self.integrator is not None:
                 self.settings = self.integrator.settings
             self.integrator = None

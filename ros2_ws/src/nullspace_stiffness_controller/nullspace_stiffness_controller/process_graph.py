@@ -128,7 +128,8 @@ def _yaml_scalar(value: object) -> str:
     if isinstance(value, float):
         return repr(value)
     if isinstance(value, str):
-        return value if value else "''"
+        # always quoted: a bare y, n, on, 1e5 would be read as a bool or a number
+        return "'" + value.replace("'", "''") + "'"
     return str(value)
 
 

@@ -26,9 +26,10 @@ def test_environment_is_loopback_only_with_the_graph_domain():
 
 
 def test_ros_args_render_yaml_values():
+    assert ros_args({"axes": ["x", "y"]})[-1] == "axes:=['x', 'y']"  # not [x, true]
     args = ros_args({"k": [1.0, 2.5], "on": True, "name": "tcp", "n": 3}, {"a": "b"}, None, "x")
     assert args == ["--ros-args", "-r", "__node:=x", "-p", "k:=[1.0, 2.5]", "-p", "on:=true",
-                    "-p", "name:=tcp", "-p", "n:=3", "-r", "a:=b"]
+                    "-p", "name:='tcp'", "-p", "n:=3", "-r", "a:=b"]
 
 
 def test_wait_for_reports_an_early_exit_with_the_log(tmp_path):

@@ -30,5 +30,5 @@
     online_excitation: rotating
     online_force: 74.0
     online_frequency: 1.0                           # Hz, reversing its sense every turn
-    online_time_constant: 1.0                       # s: estimates are stamped 1 s behind their newest sample
+    online_time_constant: 0.7                       # s: estimates are stamped 0.7 s behind their newest sample
     online_publish_rate: 20.0

@@ -69,33 +69,33 @@ def alternating_force(t, magnitude: float = 74.0, frequency: float = 0.5, ramp: 
 
 
 class SmoothRotation:
-    """The rotating force of :func:`rotating_force` as published by a node that may be late:
-    the phase follows 2π f t but advances by at most ``max_step`` rad per call, so a late update
-    (a starved process, a fast simulation) gives a slower rotation, never a force jump that would
-    ring the arm. With ``reverse`` the sense of rotation flips after every full turn (F stays
-    continuous), which the online estimator needs to separate the response lag (online_rls).
-    Call with increasing t (s); returns F (N)."""
+    """The rotating force of :func:`rotating_force` as published by a node that may be late.
+
+    An internal clock τ follows t but advances by at most ``max_step`` rad of phase per call, so a
+    late update (a starved process, a fast simulation) gives a slower rotation, never a force jump
+    that would ring the arm. Without ``reverse`` the phase is ωτ (ω = 2π f). With ``reverse`` it is
+    φ(τ) = π (1 − cos(π f τ)): one full turn in 1/f s, then back, the sense reversing with zero
+    angular velocity (no acceleration step); the online estimator needs both senses to separate
+    the response lag (online_rls). Peak angular velocity π² f (rad/s). Call with increasing t (s);
+    returns F (N).
+    """
 
     def __init__(self, magnitude: float, frequency: float, t0: float,
                  max_step: float = np.radians(5.0), reverse: bool = False):
         self.magnitude = float(magnitude)
-        self.omega = 2.0 * np.pi * float(frequency)
-        self.max_step = float(max_step)
-        self.t_last = float(t0)
-        self.phase = 0.0
+        self.f = float(frequency)
         self.reverse = reverse
-        self.travel = 0.0       # rad turned in the current sense
-        self.sense = 1.0
+        self.peak_rate = (np.pi ** 2 if reverse else 2.0 * np.pi) * self.f   # rad/s
+        self.max_dt = float(max_step) / self.peak_rate
+        self.t_last = float(t0)
+        self.tau = 0.0
+        self.phase = 0.0
 
     def __call__(self, t: float) -> np.ndarray:
-        step = min(self.omega * max(float(t) - self.t_last, 0.0), self.max_step)
-        if self.reverse and self.travel + step > 2.0 * np.pi:
-            over = self.travel + step - 2.0 * np.pi        # turn back by the excess
-            self.phase += self.sense * (step - 2 * over)
-            self.sense = -self.sense
-            self.travel = over
-        else:
-            self.phase += self.sense * step
-            self.travel += step
+        self.tau += min(max(float(t) - self.t_last, 0.0), self.max_dt)
         self.t_last = max(float(t), self.t_last)
+        if self.reverse:
+            self.phase = np.pi * (1.0 - np.cos(np.pi * self.f * self.tau))
+        else:
+            self.phase = 2.0 * np.pi * self.f * self.tau
         return self.magnitude * np.array([np.cos(self.phase), np.sin(self.phase)])

@@ -66,7 +66,7 @@ SPECS = [
     Spec("online_force", 74.0, "magnitude of the online excitation (N)", 0.0, 1e4),
     Spec("online_frequency", 1.0, "rotation / alternation frequency (Hz); keep well below the "
          "arm's first mode (~12 Hz here)", 1e-3, 100.0),
-    Spec("online_time_constant", 1.0, "RLS forgetting time constant T (s): its lag; estimates are "
+    Spec("online_time_constant", 0.7, "RLS forgetting time constant T (s): its lag; estimates are "
          "stamped T behind their newest sample", 1e-3, 1e3),
     Spec("online_publish_rate", 20.0, "stiffness_estimate rate of the online method (Hz)", 0.1, 1e3),
 ]

@@ -15,9 +15,9 @@ unexcited direction: :attr:`RecursiveCompliance.condition` measures that.
 Rotating excitation (``structure="general"``): the arm's response lags the force (joint dampers:
 δq solves K δq + D δq̇ = Jᵀ F), so under F(t) = |F| [cos ωt, sin ωt] the measurement is close to
 δx = C_x F(t − τ) = C_x R(−ωτ) F(t). A symmetric fit of that is biased by about ωτ times the
-anisotropy of C_x (5 % at 1 Hz and τ = 10 ms for CASE#1), and at one frequency F and Ḟ carry the
-same information, so a separate rate term is not identifiable. Instead a general (non-symmetric)
-G is fitted, δx = G F + b, and the lag is removed in closed form (:func:`rotation_symmetrise`):
+anisotropy of C_x (5 % at 1 Hz and τ = 10 ms for CASE#1), and in one sense of rotation F and Ḟ
+carry the same information, so a separate rate term is not identifiable. One remedy: a general
+(non-symmetric) G is fitted, δx = G F + b, and the lag is removed in closed form (:func:`rotation_symmetrise`):
 the angle φ that makes G R(φ) symmetric is tan φ = (G12 − G21)/(G11 + G22), and
 C_x = sym(G R(φ)), τ = φ/ω. (Inertia gives C_x(ω) = (K − ω² M)⁻¹ and cannot be separated from
 C_x at one frequency: keep ω well below the arm's first mode.)

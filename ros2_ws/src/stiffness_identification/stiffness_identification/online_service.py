@@ -35,7 +35,7 @@ class OnlineService:
 
     def _sample_period(self) -> float:
         t, _ = self.node.rig.disp.tail(200)
-        if t.size < 3:
+        if t.size < 20:
             raise ProcedureError("stale input: too few tcp_displacement samples to know their rate")
         return float(np.median(np.diff(t)))
 
@@ -48,8 +48,8 @@ class OnlineService:
             problem = rig.input_problem()
             if problem:
                 raise ProcedureError(problem)
-            dt = self._sample_period()
             zero_reference(rig, p["settle_time"], p["zero_sensor_first"])
+            dt = self._sample_period()        # after the settle: the streams are flowing
             t0 = rig.now()
             self.run = OnlineRun(len(node.axes), t0, p["online_time_constant"], dt,
                                  1.0 / p["online_frequency"], max(p["online_force"], 1e-9),
@@ -61,8 +61,14 @@ class OnlineService:
             res.success, res.message = False, f"refused: {exc}"
             node.get_logger().warn(f"online/start {res.message}")
             return res
+        tf, _ = rig.applied.tail(200)
+        slow = tf.size > 2 and np.median(np.diff(tf)) > 2.0 * dt
         res.success = True
-        res.message = (f"online {p['online_excitation']} excitation {p['online_force']} N at "
+        res.message = ("" if not slow else
+                       f"WARNING: applied_wrench every {np.median(np.diff(tf)) * 1e3:.3g} ms, slower "
+                       "than tcp_displacement: force/displacement pairing is approximate (set the "
+                       "bridge's pose_rate to its sensor_rate). ") + (
+                      f"online {p['online_excitation']} excitation {p['online_force']} N at "
                        f"{p['online_frequency']} Hz, RLS time constant {p['online_time_constant']} s "
                        f"(sample period {dt * 1e3:.3g} ms)")
         node.get_logger().info(f"online/start: {res.message}")

@@ -6,7 +6,7 @@ The controller runs P1's CASE#1 (objective offdiag, hard limit) faster than P1 s
 sim run covers P1's path: max_nullspace_speed 0.2 rad/s = 4x P1's 0.05 rad/s (0.01 rad per 0.2 s
 iteration), so 10 s of sim time cover P1's 40 s run. The online run uses 0.1 rad/s (2x P1) for
 7 s and the identifier's configured excitation (config/identifier.yaml: 74 N rotating at 1 Hz,
-reversing every turn, RLS time constant 1 s).
+reversing every turn, RLS time constant 0.7 s).
 """
 import sys
 from pathlib import Path
@@ -22,8 +22,6 @@ from stiffness_identification.static_fit import relative_error  # noqa: E402
 pytestmark = pytest.mark.ros
 
 SPEED = 0.2     # rad/s null-space speed limit (P1: 0.05 rad/s)
-import os  # noqa: E402
-ONLINE_EXTRA = {"online_time_constant": float(os.environ["ID_T"])} if "ID_T" in os.environ else {}
 ONLINE_SPEED = 0.1   # rad/s during the online run (2x P1)
 RUN = 10.0      # s of sim time of null-space motion (P1: 40 s; 10 s at 4x covers P1's run)
 
@@ -95,8 +93,7 @@ def test_online_rls_follows_compliance_model_during_nullspace_motion(tmp_path):
     speed = ONLINE_SPEED
     with bridge_and_identifier(tmp_path, controller={"max_nullspace_speed": speed},
                                ident_extra={"result_dir": str(tmp_path),
-                                            "model_configuration": "commanded",
-                                            **ONLINE_EXTRA}) as graph, \
+                                            "model_configuration": "commanded"}) as graph, \
             client_node(graph) as c:
         enable(c, False)
         estimates = c.subscribe("stiffness_estimate", StiffnessEstimate)
@@ -115,8 +112,8 @@ def test_online_rls_follows_compliance_model_during_nullspace_motion(tmp_path):
     err = np.array([relative_error(k, m) if np.isfinite(k[0, 0]) else np.inf
                     for k, m in zip(k_est, k_mod)])
     ts = settling_time(t, err, 0.05)
-    print("[online] error (%) every 0.5 s:", " ".join(
-        f"{ti:.1f}:{e * 100:.1f}" for ti, e in zip(t, err) if np.isfinite(e) and abs(ti * 2 - round(ti * 2)) < 0.026))
+    print("[online] error (%) along the run:", " ".join(
+        f"{ti:.2f}:{e * 100:.1f}" for ti, e in list(zip(t, err))[::4] if np.isfinite(e)))
     after = t >= ts
     # residual lag of the (centroid-stamped) estimate behind the model
     lag, lag_rms = best_lag(t[valid], k_est[valid], k_mod[valid], max_lag=1.0)

@@ -104,3 +104,28 @@ def test_general_fit_removes_the_lag_of_the_response_to_a_rotating_force():
     np.testing.assert_allclose(rotation_symmetrise(c)[0], c)
     with pytest.raises(ValueError):
         RecursiveCompliance(m=3, structure="general")
+
+
+def test_rate_term_with_reversing_rotation_separates_unequal_modal_lags():
+    from stiffness_identification.excitation import SmoothRotation
+    c = np.linalg.inv(K_IN)
+    # a Ḟ response that is NOT proportional to C (two modes, two lags): one-lag correction fails
+    e = -np.array([[0.004, 0.0015], [0.0015, 0.012]]) * 1e-5     # m s / N
+    fits = {}
+    for name, kw, reverse in (("one_lag", dict(structure="general"), True),
+                              ("rate_one_sense", dict(rate_term=True), False),
+                              ("rate_reversing", dict(rate_term=True), True)):
+        rls = RecursiveCompliance(forgetting=forgetting_factor(1.0, DT), **kw)
+        ex, prev = SmoothRotation(74.0, 1.0, 0.0, reverse=reverse), None
+        for ti in np.arange(0.0, 5.0, DT):
+            f = ex(ti)
+            fd = np.zeros(2) if prev is None else (f - prev) / DT
+            prev = f
+            rls.update(f, np.round((c @ f + e @ fd) / 3e-6) * 3e-6, fd)
+        fits[name] = rls
+    assert relative_error(fits["rate_reversing"].stiffness, K_IN) < 1e-3
+    assert fits["rate_reversing"].condition < 1e4
+    assert fits["rate_one_sense"].condition > 1e6          # one sense: A and E not separable
+    assert relative_error(fits["one_lag"].stiffness, K_IN) > 3 * relative_error(
+        fits["rate_reversing"].stiffness, K_IN)
+    np.testing.assert_allclose(fits["rate_reversing"].rate_coefficient, e, rtol=0.05, atol=1e-9)

@@ -50,8 +50,8 @@ float64 deviation_max_paper
 float64 deviation_rms_paper
 # Wavelet approximation level actually used (P1: 10; less for a short series); 0 for other methods.
 uint8 wavelet_level
-# Method online_rls: time constant T of the exponential forgetting (s), about the lag of the
-# estimate behind a drifting K_x; 0 for other methods.
+# Method online_rls: time constant T of the exponential forgetting (s); the estimate describes
+# the centroid of its window and is stamped T before its newest sample. 0 for other methods.
 float64 time_constant
 # Time span of the samples behind the estimate (s).
 float64 duration

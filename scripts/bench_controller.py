@@ -77,7 +77,7 @@ def controller_params(phase: str) -> tuple[dict, str | None]:
         return ({"active_joints": ["joint_s", "joint_l", "joint_e", "joint_u", "joint_r",
                                    "joint_b", "joint_t"],
                  # 'y' quoted: process_graph writes -p values as YAML and a bare y is a boolean
-                 "task_axes": ["x", "'y'", "z", "rx", "ry", "rz"],
+                 "task_axes": ["x", "y", "z", "rx", "ry", "rz"],
                  "joint_stiffness_model": [4.92e4, 4.92e4, 1.84e4, 1.84e4, 5.5e3, 5.5e3, 5.5e3],
                  "desired_stiffness": [1e5, 1e5, 1e5, 1e4, 1e4, 1e4],
                  "stiffness_model": "compliance", "loop_mode": "wall"} | rt, None)

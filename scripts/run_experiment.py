@@ -49,6 +49,10 @@ def parse(argv):
     ap.add_argument("--sensor-noise", type=float, default=0.0, help="laser sensor sigma, m")
     ap.add_argument("--no-pause", action="store_true",
                     help="do not pause at the zero crossing of k_x12 to identify there")
+    ap.add_argument("--p1-chatter", action="store_true",
+                    help="keep P1's always-active step limit (gamma -> inf): the command then "
+                         "reverses every cycle at the optimum; default: a gradient gain that "
+                         "ends the motion smoothly (see experiment/graph.py)")
     ap.add_argument("--no-progress", action="store_true")
     args = ap.parse_args(argv)
     if args.speed < 0 or args.duration <= 0 or args.nullspace_speed <= 0:

@@ -127,7 +127,8 @@ class RunnerNode(Node):
             raise RunnerError(f"enable({on}): {res.message}")
 
     def identify(self, settle: float = 0.0, average: float = 0.0, timeout: float = 300.0):
-        req = Identify.Request(include_negatives=True, include_zero=True, settle_time=settle,
+        # zero-force reference, then P1's Exc.#1 and Exc.#2 (the identifier's default plan)
+        req = Identify.Request(include_negatives=False, include_zero=True, settle_time=settle,
                                average_time=average)
         res = self.call(Identify, "identify", req, timeout)
         if not res.success:

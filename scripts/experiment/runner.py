@@ -51,7 +51,9 @@ def run(args, out_dir: Path) -> dict:
     bag_dir = out_dir / "bag"
     opt = g.GraphOptions(case=args.case, objective=args.objective, speed=args.speed,
                          gui=args.gui, nullspace_speed=args.nullspace_speed,
-                         sensor_noise=args.sensor_noise)
+                         sensor_noise=args.sensor_noise, excitation=args.excitation,
+                         gamma=None if args.p1_chatter else g.chatter_free_gamma(
+                             args.case, args.objective, args.nullspace_speed))
     popt = ProtocolOptions(excitation=args.excitation, duration=args.duration,
                            pause_at_crossing=not args.no_pause)
     model, K_q = p1.planar_model(), p1.K_Q_P1
@@ -97,6 +99,11 @@ def _analyse(bag_dir: Path, out: Path) -> dict:
         return {"error": f"offline analysis failed: {exc}", "figures": []}
 
 
+def opt_gamma(args):
+    return None if args.p1_chatter else g.chatter_free_gamma(args.case, args.objective,
+                                                              args.nullspace_speed)
+
+
 def _drift(rows, ref) -> float | None:
     if not rows:
         return None
@@ -113,7 +120,7 @@ def summarise(args, rec, model, K_q, robot_time, wall, codes, analysis) -> dict:
     halt = comparison["halt"]
     summary = {
         "case": args.case, "excitation": args.excitation, "objective": args.objective,
-        "speed": args.speed, "duration_s": args.duration, "nullspace_speed_rad_s": args.nullspace_speed,
+        "gamma": opt_gamma(args), "speed": args.speed, "duration_s": args.duration, "nullspace_speed_rad_s": args.nullspace_speed,
         "robot_time_s": robot_time, "wall_time_s": wall,
         "speed_achieved": robot_time / wall if wall > 0 else None,
         "comparison": comparison,

@@ -36,7 +36,7 @@ def test_7dof_pose_held_during_self_motion(probe_class):
                 "nullspace_stiffness_controller", "nullspace_controller", timeout=60,
                 ready="nullspace_controller ready",
                 params={"use_sim_time": True, "active_joints": ALL,
-                        "task_axes": ["x", "'y'", "z", "rx", "ry", "rz"],  # 'y': YAML boolean
+                        "task_axes": ["x", "y", "z", "rx", "ry", "rz"],
                         "joint_stiffness_model": [4.92e4, 4.92e4, 1.84e4, 1.84e4, 5.5e3, 5.5e3,
                                                   5.5e3],
                         "desired_stiffness": [1e5, 1e5, 1e5, 1e3, 1e3, 1e3],

@@ -91,8 +91,8 @@ def test_loop_replays_again_and_bad_input_is_refused(tmp_path):
         listener = graph.start_python("listener", LISTENER.replace("{moved}", "450").replace("{kept}", "0"),
                                       ready="listener ready")
         player = graph.start_node("stiffness_identification", "bag_play", params={
-            "bag": str(bag), "topics": ["/a"], "remap": ["'/a:=/moved'"], "rate": 4.0,
-            "loop": True, "wait_for_subscribers": True})   # quoted: ':=' inside a -p value
+            "bag": str(bag), "topics": ["/a"], "remap": ["/a:=/moved"], "rate": 4.0,
+            "loop": True, "wait_for_subscribers": True})
         listener.proc.wait(timeout=30)
         graph.stop(["bag_play"])
         log = listener.log()

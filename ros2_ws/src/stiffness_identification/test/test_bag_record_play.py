@@ -66,7 +66,7 @@ def test_records_every_message_and_finalises_on_signal(tmp_path, stop_signal):
     contents = bag_reader.inspect(bag)
     assert contents.finalised and not contents.truncated
     records = dict(contents.metadata)
-    assert f"output:={bag}" in records["run_info"]["command_line"]
+    assert f"output:='{bag}'" in records["run_info"]["command_line"]
     assert len(records["run_info"]["git_revision"]) >= 7
     assert records["parameters:/seq_publisher"]["gain"] == "2.5"
 

@@ -26,7 +26,7 @@ FORCES = {"exc1": p1.EXC1, "exc2": p1.EXC2}
 class ProtocolOptions:
     excitation: str = "exc1"
     duration: float = 40.0      # s of robot time with null-space motion (P1: 200 x 0.2 s)
-    settle: float = 0.5         # s before the first identification
+    settle: float = 1.0         # s before the first identification (start-up transients)
     pause_at_crossing: bool = True
 
 

@@ -152,4 +152,5 @@ class RunnerNode(Node):
 
     def close(self) -> None:
         self.executor_.shutdown(timeout_sec=2.0)
+        self.thread.join(timeout=2.0)
         self.destroy_node()

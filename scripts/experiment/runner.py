@@ -183,7 +183,7 @@ def report_markdown(s: dict) -> str:
         f"# Run: CASE#{s['case']}, excitation {s['excitation']}, objective {s['objective']}", "",
         "Simulated SIA10F (PyBullet, joint springs K_q = diag(4.92e4, 1.84e4, 5.5e3) N·m/rad), "
         "K_xd = diag(1e5, 1e5) N/m. 'identified' = static least squares from the emulated laser "
-        "sensors under ±74 N along x and y.", "",
+        "sensors: zero force, then 74 N along x and along y (P1's Exc.#1, Exc.#2).", "",
         "```", format_table(s["comparison"]), "```", "",
         *[f"- {line}" for line in _check_lines(s)], "",
         "Full offline analysis of the bag: [analysis/report.md](analysis/report.md)", "", figs, ""])

@@ -15,6 +15,11 @@
   <exec_depend>stiffness_msgs</exec_depend>
   <exec_depend>robot_sim_bridge</exec_depend>
 
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
+  <exec_depend>pinocchio</exec_depend>
+  <exec_depend>python3-tqdm</exec_depend>
+
   <test_depend>python3-pytest</test_depend>
 
   <export>

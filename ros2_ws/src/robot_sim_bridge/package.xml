@@ -14,6 +14,9 @@
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>stiffness_msgs</exec_depend>
 
+  <exec_depend>python3-numpy</exec_depend>
+  <!-- pybullet: from pip (requirements-ros-host.txt); no rosdep key -->
+
   <test_depend>python3-pytest</test_depend>
 
   <export>

@@ -14,6 +14,13 @@
   <exec_depend>stiffness_msgs</exec_depend>
   <exec_depend>nullspace_stiffness_controller</exec_depend>
 
+  <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
+  <exec_depend>python3-pywt</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
+  <!-- mcap, mcap-ros2-support, rosbags: from pip (requirements-ros-host.txt) -->
+
   <test_depend>python3-pytest</test_depend>
 
   <export>

@@ -49,6 +49,7 @@ class RunnerNode(Node):
         self.create_subscription(StiffnessEstimate, "stiffness_estimate", self._on_estimate, 20,
                                  callback_group=self.group)
         self.wrench_pub = self.create_publisher(WrenchStamped, "external_wrench", 10)
+        self.clients_: dict = {}
         self.executor_ = MultiThreadedExecutor(num_threads=3)
         self.executor_.add_node(self)
         self.thread = threading.Thread(target=self.executor_.spin, daemon=True)
@@ -102,18 +103,21 @@ class RunnerNode(Node):
 
     # --- calls --------------------------------------------------------------------------------
     def call(self, srv_type, name: str, request, timeout: float = 120.0):
-        client = self.create_client(srv_type, name, callback_group=self.group)
-        try:
-            if not client.wait_for_service(timeout_sec=30.0):
-                raise RunnerError(f"service {name} is not available")
-            future = client.call_async(request)
-            done = threading.Event()
-            future.add_done_callback(lambda _f: done.set())
-            if not done.wait(timeout):
-                raise RunnerError(f"service {name} did not answer within {timeout:.0f} s")
-            return future.result()
-        finally:
-            self.destroy_client(client)
+        """Blocking service call from the main thread (the executor thread delivers the answer).
+        Clients are kept for the node's lifetime (destroying one with a task still in the
+        executor makes rclpy complain at shutdown)."""
+        client = self.clients_.get(name)
+        if client is None:
+            client = self.clients_[name] = self.create_client(srv_type, name,
+                                                              callback_group=self.group)
+        if not client.wait_for_service(timeout_sec=30.0):
+            raise RunnerError(f"service {name} is not available")
+        future = client.call_async(request)
+        done = threading.Event()
+        future.add_done_callback(lambda _f: done.set())
+        if not done.wait(timeout):
+            raise RunnerError(f"service {name} did not answer within {timeout:.0f} s")
+        return future.result()
 
     def trigger(self, name: str, timeout: float = 120.0):
         res = self.call(Trigger, name, Trigger.Request(), timeout)

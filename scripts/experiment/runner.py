@@ -52,6 +52,10 @@ def run(args, out_dir: Path) -> dict:
     opt = g.GraphOptions(case=args.case, objective=args.objective, speed=args.speed,
                          gui=args.gui, nullspace_speed=args.nullspace_speed,
                          sensor_noise=args.sensor_noise, excitation=args.excitation,
+                         # P1's offdiag shapes P1's eq (8) K_x (what the paper plots); ours drives
+                         # the stiffness the robot really has (compliance model) to K_xd
+                         stiffness_model="compliance" if args.objective == "stiffness_error"
+                         else "paper",
                          gamma=None if args.p1_chatter else g.chatter_free_gamma(
                              args.case, args.objective, args.nullspace_speed))
     popt = ProtocolOptions(excitation=args.excitation, duration=args.duration,

@@ -131,12 +131,10 @@ class Protocol:
         t0 = self.node.now()
         self.node.enable(True)
         self.node.record_poses = True
-        stop = {"now": False}
 
         def tick(elapsed):
             if self._take_states() and self.opt.pause_at_crossing \
                     and "crossing" not in self.rec.identified:
-                stop["now"] = True
                 raise _Crossing
             if self.progress is not None:
                 self.progress.update_to(self.moved + elapsed, self.node.state)

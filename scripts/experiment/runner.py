@@ -13,7 +13,7 @@ from nullspace_stiffness_controller.process_graph import NodeStartError, Process
 
 from . import graph as g
 from .protocol import Protocol, ProtocolOptions
-from .summary import build_comparison, first_sign_change, format_table
+from .summary import build_comparison, format_table
 
 
 def _start_graph(graph: ProcessGraph, args, opt: g.GraphOptions, bag_dir: Path):
@@ -81,7 +81,7 @@ def run(args, out_dir: Path) -> dict:
         codes = graph.stop()
     wall = time.monotonic() - wall0
     analysis = _analyse(bag_dir, out_dir / "analysis")
-    summary = summarise(args, rec, model, K_q, robot_time, wall, codes, analysis)
+    summary = summarise(args, opt, rec, model, K_q, robot_time, wall, codes, analysis)
     (out_dir / "summary.json").write_text(json.dumps(summary, indent=2))
     (out_dir / "report.md").write_text(report_markdown(summary))
     print()
@@ -103,11 +103,6 @@ def _analyse(bag_dir: Path, out: Path) -> dict:
         return {"error": f"offline analysis failed: {exc}", "figures": []}
 
 
-def opt_gamma(args):
-    return None if args.p1_chatter else g.chatter_free_gamma(args.case, args.objective,
-                                                              args.nullspace_speed)
-
-
 def _drift(rows, ref) -> float | None:
     if not rows:
         return None
@@ -115,16 +110,15 @@ def _drift(rows, ref) -> float | None:
     return float(np.max(np.linalg.norm(a - np.asarray(ref, dtype=float), axis=1)))
 
 
-def summarise(args, rec, model, K_q, robot_time, wall, codes, analysis) -> dict:
+def summarise(args, opt, rec, model, K_q, robot_time, wall, codes, analysis) -> dict:
     comparison = build_comparison(args.case, model, K_q, rec.q, rec.identified)
     obj = np.asarray(rec.objective, dtype=float)
     k12 = np.asarray(rec.k12_paper, dtype=float)
-    crossing_idx = first_sign_change(k12)
     measured = [p for _, p in rec.tcp_measured]
     halt = comparison["halt"]
     summary = {
         "case": args.case, "excitation": args.excitation, "objective": args.objective,
-        "gamma": opt_gamma(args), "speed": args.speed, "duration_s": args.duration, "nullspace_speed_rad_s": args.nullspace_speed,
+        "gamma": opt.gamma, "speed": args.speed, "duration_s": args.duration, "nullspace_speed_rad_s": args.nullspace_speed,
         "robot_time_s": robot_time, "wall_time_s": wall,
         "speed_achieved": robot_time / wall if wall > 0 else None,
         "comparison": comparison,
@@ -133,7 +127,7 @@ def summarise(args, rec, model, K_q, robot_time, wall, codes, analysis) -> dict:
         "objective_fall": float(1 - obj[-1] / obj[0]) if obj.size and obj[0] > 0 else None,
         "k12_paper_first": float(k12[0]) if k12.size else None,
         "k12_paper_last": float(k12[-1]) if k12.size else None,
-        "k12_sign_changed": crossing_idx is not None,
+        "k12_sign_changed": rec.crossing_time is not None,
         "crossing_time_s": rec.crossing_time,
         "tool_drift_model_m": _drift(rec.tcp_model, rec.tcp_target[0]) if rec.tcp_target else None,
         "tool_drift_measured_m": _drift(measured, measured[0]) if measured else None,

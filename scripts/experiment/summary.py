@@ -40,17 +40,6 @@ def relative_difference(A, B) -> float:
     return float(np.max(np.abs(A - B)) / np.max(np.abs(B)))
 
 
-def first_sign_change(values) -> int | None:
-    """Index of the first sample whose sign differs from the first non-zero sample, or None."""
-    v = np.asarray(values, dtype=float)
-    nz = np.flatnonzero(v != 0.0)
-    if nz.size == 0:
-        return None
-    s0 = np.sign(v[nz[0]])
-    idx = np.flatnonzero(np.sign(v[nz[0]:]) == -s0)
-    return int(nz[0] + idx[0]) if idx.size else None
-
-
 def paper_column(case: int) -> dict[str, dict | None]:
     """P1's published K_x (N/m) and φ (deg) per moment; CASE#1 only (P1 prints no CASE#2 numbers)."""
     if case != 1:

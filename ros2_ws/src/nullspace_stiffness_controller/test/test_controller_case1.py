@@ -144,8 +144,10 @@ def test_case1_nullspace_motion_holds_tool_and_matches_offline(planar):
     assert worst_p1 < 1e-3
     # 4. where it starts and which way it goes
     np.testing.assert_allclose(K_ref[0], ref["K_x_in"], rtol=1e-12)   # same start as run_p1
+    # measured against the start itself (K_ref[0], = run_p1's K_x_in): the probe may match the
+    # controller's publisher only after its first states went out (DDS discovery race)
     k12 = [s.stiffness_model.data[1] for s in states]
-    assert abs(k12[-1]) < 0.6 * abs(k12[0])   # off-diagonal shrinking towards P1's crossing
+    assert abs(k12[-1]) < 0.6 * abs(K_ref[0][0, 1])   # off-diagonal shrinking towards the crossing
     assert all(s.status == ControllerState.STATUS_OK for s in states[1:])
 
 

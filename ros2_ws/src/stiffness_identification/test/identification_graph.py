@@ -69,6 +69,20 @@ class Client:
         self.received: dict[str, list] = {}
         self._thread = threading.Thread(target=self._spin, daemon=True)
         self._thread.start()
+        self._wait_discovered()
+
+    def _wait_discovered(self, timeout: float = 15.0) -> None:
+        """Let DDS discovery settle before the test calls anything: wait (bounded, never failing)
+        until this node sees the bridge's tcp_displacement writer and the identifier's reader.
+        Without it the first identify could be refused as 'no tcp_displacement received' when the
+        identifier had not yet matched the bridge."""
+        end = time.monotonic() + timeout
+        while time.monotonic() < end:
+            if (self.node.count_publishers("tcp_displacement") >= 1
+                    and self.node.count_subscribers("tcp_displacement") >= 1):
+                time.sleep(0.5)
+                return
+            time.sleep(0.05)
 
     def _spin(self):
         while self.context.ok():

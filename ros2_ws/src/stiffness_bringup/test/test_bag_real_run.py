@@ -115,7 +115,7 @@ def test_real_run_is_analysed_and_replay_gives_the_same_estimate(tmp_path):
                           ("objective_initial", "objective_final",
                            "recomputed_max_relative_difference")})
     print("displacement:", report.get("displacement"))
-    assert ident["valid"], ident
+    assert ident["valid"], (ident, report["plateaus"])
     # same plateaus, averaged over slightly different windows (last half vs the identifier's)
     assert np.allclose(ident["K"], K_live, rtol=0.02, atol=0.02 * np.abs(K_live).max())
     assert ident["relative_error"]["compliance"] < 0.03

@@ -62,3 +62,12 @@ def test_identify_uses_the_still_part_of_a_plateau_during_which_the_arm_moved():
     np.testing.assert_allclose(out["K"], K, rtol=1e-6)
     moving_zero.static_part = None        # without it, only two forces: not identifiable
     assert not ba.identify(plateaus, setup, None, ba.AnalysisOptions())["valid"]
+
+
+def test_rest_part_is_the_latest_long_enough_still_part():
+    # a long still stretch early on (the arm at another configuration), then motion, then the
+    # rest right before the next force: the reference is the latest rest, not the longest one
+    parts = [(0.0, 2.0), (2.0, 2.02), (2.02, 2.04), (2.04, 3.0)]
+    assert ba._rest_part(parts, 0.5) == (2.04, 3.0)
+    # no part long enough: the longest
+    assert ba._rest_part([(0.0, 0.3), (0.3, 0.31), (0.31, 0.4)], 0.5) == (0.0, 0.3)

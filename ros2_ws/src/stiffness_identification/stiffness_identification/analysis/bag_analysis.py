@@ -11,9 +11,9 @@ the identification from the recorded topics, with the core library and the ident
 - Identification: plateaus at one configuration (joint spread ≤ ``config_tolerance`` rad) →
   :func:`static_fit.fit_static`, compared with both models at that configuration. A constant-force
   interval during which the arm also moved (e.g. the zero force before null-space motion is
-  switched on, or after it is switched off) contributes its longest constant-configuration part
-  (≥ ``min_plateau`` s, averaged over its last ``average_fraction``): the arm's motion, not the
-  force, ends that reading.
+  switched on, or after it is switched off) contributes its latest constant-configuration part
+  of ≥ ``min_plateau`` s (else its longest), averaged over its last ``average_fraction``: the
+  arm's motion, not the force, ends that reading.
 - Displacement (P1 Figs 12–13): a non-zero-force plateau during null-space motion, its first
   ``column_settle`` s (the step response) left out, offset by the preceding zero-force reading,
   wavelet-filtered (:mod:`wavelet_filter`), against K(q(t))⁻¹ F.
@@ -65,7 +65,7 @@ class ForcePlateau:
     samples: np.ndarray                # (k, m) m, displacement in the averaging window
     q_spread: float                    # rad, max joint range over the plateau
     q_mean: dict[str, float]
-    #: the longest part at one configuration when the arm moved during the plateau (else None)
+    #: the latest still part (>= min_plateau) when the arm moved during the plateau (else None)
     static_part: "ForcePlateau | None" = None
 
 
@@ -192,6 +192,16 @@ def _still_parts(t: np.ndarray, q: np.ndarray, t0: float, t1: float,
     return parts
 
 
+def _rest_part(parts: list[tuple[float, float]], min_length: float) -> tuple[float, float]:
+    """The still part a moving constant-force interval contributes: the LATEST one lasting at
+    least ``min_length`` s (the rest right before the next force, which is the reference an
+    identification procedure takes), else the longest. (Choosing the longest picked, on a
+    loaded machine, a still stretch at another configuration when the arm moved for several
+    seconds before the procedure began.)"""
+    long_enough = [ab for ab in parts if ab[1] - ab[0] >= min_length]
+    return long_enough[-1] if long_enough else max(parts, key=lambda ab: ab[1] - ab[0])
+
+
 def _plateau(run: RunData, setup: SetUp, options: AnalysisOptions, cols, t0: float, t1: float,
              force: np.ndarray) -> ForcePlateau | None:
     """The plateau [t0, t1] of force ``force`` (N), or None if too short or without samples."""
@@ -221,8 +231,8 @@ def find_plateaus(run: RunData, setup: SetUp, options: AnalysisOptions) -> list[
         p = _plateau(run, setup, options, cols, w.t[start], w.t[i - 1], f)
         if p is not None:
             if p.q_spread > options.config_tolerance and series is not None:
-                parts = _still_parts(*series, p.t0, p.t1, options.config_tolerance)
-                ta, tb = max(parts, key=lambda ab: ab[1] - ab[0])
+                ta, tb = _rest_part(_still_parts(*series, p.t0, p.t1, options.config_tolerance),
+                                    options.min_plateau)
                 still = _plateau(run, setup, options, cols, ta, tb, f)
                 if still is not None and still.q_spread <= options.config_tolerance:
                     p.static_part = still

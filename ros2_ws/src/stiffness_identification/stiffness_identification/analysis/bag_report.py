@@ -69,7 +69,11 @@ def _plateau_sections(run: RunData, setup, predictor, options, out: Path, report
     """Identification and measured-vs-model displacement from the constant-force plateaus."""
     plateaus = ba.find_plateaus(run, setup, options)
     report["plateaus"] = [{"t": [p.t0, p.t1], "force": p.force, "q_spread": p.q_spread,
-                           "mean_displacement": p.samples.mean(axis=0)} for p in plateaus]
+                           "q_mean": p.q_mean, "mean_displacement": p.samples.mean(axis=0),
+                           "static_part": None if p.static_part is None else
+                           {"t": [p.static_part.t0, p.static_part.t1],
+                            "q_spread": p.static_part.q_spread, "q_mean": p.static_part.q_mean}}
+                          for p in plateaus]
     ident = ba.identify(plateaus, setup, predictor if run.joints else None, options)
     report["identification"] = ident
     if ident.get("valid"):

@@ -5,8 +5,11 @@ with the null-space stiffness loop but the robot model -- it resolves joint posi
 compliances together and sends two command streams -- so the main node stays untouched.
 
 At start it integrates the plan (runtime/plan_stream.py: Tracker of core/vsa over plan time,
-knots at the pause instants), then answers every ``joint_states`` (lock-step: RELIABLE, each
-message answered, stamped like it) with
+knots at the pause instants) with the task compliance model ``compliance_model`` (logged):
+"loaded" (default) resolves joint positions and compliances so that the arm UNDER GRAVITY shows
+C_x(t), J (diag(1/q_c) + dg/dq)^-1 J^T = C_x(t) (core/vsa/loaded_plan.py); "p3" resolves P3's
+eq (7) J C_q J^T = C_x(t) exactly (omitting the gravity stiffness dg/dq). Then it answers
+every ``joint_states`` (lock-step: RELIABLE, each message answered, stamped like it) with
   ``joint_stiffness_commands``  sensor_msgs/JointState, effort = k = 1/q_c [N*m/rad] (first), and
   ``joint_commands``            sensor_msgs/JointState, position = phi_p = h(q)[:n] [rad] (eq 14:
                                 q_p + C_q g(q_p)), velocity = the plan's link velocity
@@ -22,7 +25,8 @@ the model's x_p at the plan's q (pauses), tcp_target = x_p(t) of the plan [m], s
 plan point's time (stamp + command_lookahead), objective "vsa_plan", objective_value = t, status_reason = the phase
 ("approach", "settle", "moving", "paused k/N at t = ...", "done"), status OK while moving,
 DISABLED while held; stiffness_desired = C_x(t)^-1 of the plan, stiffness_model = the loaded
-arm's (J (K_q + dg/dq)^-1 J^T)^-1 at the plan's q [N/m] ("loaded": gravity stiffness included).
+arm's (J (K_q + dg/dq)^-1 J^T)^-1 at the commanded q [N/m] ("loaded": gravity stiffness
+included; under either compliance_model).
 Service ``plan/resume`` (std_srvs/Trigger) leaves a pause (refused, with the reason, otherwise).
 """
 from __future__ import annotations
@@ -49,6 +53,11 @@ from .polled_subscription import PolledSubscription
 from .spin import spin_node
 
 READY = "vsa_plan_controller ready"
+MODEL_TEXT = {
+    "loaded": "joint compliances resolved so that the arm under gravity shows the plan's C_x, "
+              "J (diag(1/q_c) + dg/dq)^-1 J^T = C_x(t) (P3's eq 7 omits dg/dq)",
+    "p3": "P3's eq (7) exactly, J C_q J^T = C_x(t) (the loaded arm shows J (K_q + dg/dq)^-1 J^T, "
+          "up to 4.6 % of lambda2 off at t = 1)"}
 DEPTH = 1000
 
 
@@ -62,7 +71,8 @@ class VsaPlanController(Node):
         self.params = ParameterBinding(self, SCHEMA)
         v = self.params.values
         t0 = time.monotonic()
-        self.case = build_vsa_case(v.case, TrackingOptions(gain=v.gain, tol=v.tolerance))
+        self.case = build_vsa_case(v.case, TrackingOptions(gain=v.gain, tol=v.tolerance),
+                                   compliance_model=v.compliance_model)
         c = self.case
         self.q0_proj, self.knots, self.info = build_knots(c.tracker, c.plan, c.q_start,
                                                           v.pauses_t)
@@ -88,6 +98,16 @@ class VsaPlanController(Node):
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._loop, name="plan_stream", daemon=True)
         self._thread.start()
+        self.get_logger().info(
+            f"compliance_model {self.info['compliance_model']}: "
+            f"{MODEL_TEXT[self.info['compliance_model']]}; resolved with max task error "
+            f"{self.info['max_task_error']:.2e} (normalised), min SNS task scale "
+            f"{self.info['min_task_scale']:.3g}")
+        if self.info["min_task_scale"] < 1.0:
+            self.get_logger().warn(
+                f"the plan is not met exactly under compliance_model {v.compliance_model}: SNS "
+                f"scaled the task to {self.info['min_task_scale']:.3g} at a joint or compliance "
+                "limit (the knots follow the scaled task)")
         self.get_logger().info(
             f"{READY}: case {v.case}, plan integrated in {time.monotonic() - t0:.1f} s "
             f"({self.info['knots']} knots, h {self.info['h_min']:.2e}..{self.info['h_max']:.2e}), "

@@ -13,6 +13,12 @@ interpolant (error O(h^4) of the tracker's step), so the commands are smooth at 
 
     phi_p [rad], k = 1 / q_c = exp(-ln q_c) [N*m/rad], q_p_dot = (dq_p/dt) dt/dtau [rad/s]
 
+Compliance model: the tracker's kinematics. P3's (eq 7, C_x = J C_q J^T) for ``compliance_model``
+"p3"; for "loaded" (the streamer's default) core/vsa/loaded_plan.py's C_x = J (diag(1/q_c) +
+dg/dq)^-1 J^T, the compliance a small tool force sees on the arm under gravity (P3's eq 7 omits
+the gravity stiffness dg/dq of the loaded links: 4.6 % of lambda2 at t = 1 of P3's plan). Either
+way the tool follows x_p(t) and phi_p = q_p + C_q g(q_p) (eq 14) at the resolved q.
+
 (q_p_dot, the planned LINK velocity, is the velocity command: the bridge's damper acts on
 q_dot_cmd - q_dot, so it then damps only deviations from the plan; with phi_p_dot it would
 push against the planned deflection rate d(C_q g)/dt.) Each segment between pauses is
@@ -40,7 +46,7 @@ class KnotTable:
     t: np.ndarray          # (N,) plan time
     y: np.ndarray          # (N, d)
     dy: np.ndarray         # (N, d) per unit plan time
-    q: np.ndarray          # (N, 2n) augmented q at the knots (for reference)
+    q: np.ndarray          # (N, 2n) augmented q at the knots (as commanded)
 
     def __call__(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """(y(t), dy/dt(t)), t clipped to the table."""
@@ -64,7 +70,7 @@ class KnotTable:
 
 
 def _knot_values(tracker, plan, q, t, h: float):
-    """(y, dy/dt) of one knot: y = [phi_p; ln q_c]."""
+    """(y, dy/dt) of one knot: y = [phi_p; ln q_c; q_p]."""
     act, n = tracker.act, tracker.kin.n_p
     q_dot = tracker.rate(t, q, plan, h).q_dot
     phi = act.forward(q)
@@ -74,23 +80,33 @@ def _knot_values(tracker, plan, q, t, h: float):
 
 
 def build_knots(tracker, plan, q_start, pauses_t=(), t_end: float = 1.0):
-    """(q0_projected, KnotTable, info) for the plan over [0, t_end] from ``q_start``."""
+    """(q0_projected, KnotTable, info) for the plan over [0, t_end] from ``q_start``.
+
+    The tracker's kinematics set the compliance model (info["compliance_model"]): P3's
+    AugmentedKinematics ("p3", eq 7) or LoadedAugmentedKinematics ("loaded"). info also holds
+    the largest normalised task error of the resolution and the smallest SNS task scale (1 =
+    the plan met exactly; < 1 where a limit made SNS slow the task down)."""
     q0 = tracker.project(np.asarray(q_start, float), 0.0, plan)
     bounds = sorted({0.0, float(t_end), *(float(t) for t in pauses_t if 0.0 < t < t_end)})
     T, Q = [0.0], [q0]
     steps = rejected = 0
+    eps, scale = [float(tracker.error(q0, 0.0, plan)[1])], [1.0]
     q = q0
     for a, b in zip(bounds[:-1], bounds[1:]):
         res = tracker.run(plan, q, a, b)
         T.extend(res.t[1:].tolist())
         Q.extend(list(res.q[1:]))
+        eps.extend(res.eps[1:].tolist())
+        scale.extend(res.scale[1:].tolist())
         q = res.q[-1]
         steps, rejected = steps + res.steps, rejected + res.rejected
     T, Q = np.array(T), np.array(Q)
     h = float(np.min(np.diff(T))) if len(T) > 1 else 1e-3
     ys, dys = zip(*(_knot_values(tracker, plan, qq, tt, h) for tt, qq in zip(T, Q)))
     info = {"knots": int(len(T)), "steps": steps, "rejected": rejected,
-            "h_min": float(np.min(np.diff(T))), "h_max": float(np.max(np.diff(T)))}
+            "h_min": float(np.min(np.diff(T))), "h_max": float(np.max(np.diff(T))),
+            "compliance_model": getattr(tracker.kin, "compliance_model", "p3"),
+            "max_task_error": float(max(eps)), "min_task_scale": float(min(scale))}
     return q0, KnotTable(T, np.array(ys), np.array(dys), Q), info
 
 

@@ -24,6 +24,11 @@ def _plan_times(value) -> str:
 SCHEMA = Schema("vsa_plan_controller", [
     Param("case", DEFAULT_CASE, "VSA plan case of stiffness_description (robot, plan, start q0)",
           read_only=True, check=_known_case),
+    Param("compliance_model", "loaded", "task compliance model the plan's joint compliances are "
+          "resolved with: loaded = J (diag(1/q_c) + dg/dq)^-1 J^T (the arm under gravity: the "
+          "plan's C_x is what a small tool force sees), p3 = P3's eq (7) J C_q J^T exactly (omits "
+          "the gravity stiffness dg/dq; runtime/vsa_case.py, core/vsa/loaded_plan.py)",
+          choices=("loaded", "p3"), read_only=True),
     Param("duration", float(_CASE.data["plan"].get("duration_s", 10.0)),
           "robot time of plan time t in [0, 1] (t = tau / duration)", "s", low=1e-3,
           read_only=True),

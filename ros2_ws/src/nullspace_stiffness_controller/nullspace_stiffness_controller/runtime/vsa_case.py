@@ -5,7 +5,12 @@
 kinematics, actuator map (phi = h(q), eqs 14-15), P3's GammaPlan in SI (x_p [m], C_x [m/N]),
 a Tracker (q_dot = J^#_SNS (x_d_dot + K e), eqs 4, 20) with the joint limits [rad] and the
 VSA compliance range [rad/(N*m)], and the printed start q0 = [q_p (rad); q_c (rad/(N*m))].
-scripts/reproduce/p3.py builds its case here too, so the graph run tracks the offline plan.
+scripts/reproduce/p3.py builds its case here too (compliance_model "p3": P3's eq 7 exactly).
+
+compliance_model: "p3" -- the Tracker resolves P3's task C_x = J C_q J^T (eq 7); "loaded" -- it
+resolves C_x = J (diag(1/q_c) + dg/dq)^-1 J^T (core/vsa/loaded_plan.py), the compliance the arm
+under gravity shows, with the same plan, weight, limits and options. ``kin`` is always P3's
+eq (7) kinematics; ``tracker.kin`` the one resolved.
 """
 from __future__ import annotations
 
@@ -15,8 +20,10 @@ import numpy as np
 import stiffness_description as sd
 
 from ..core.robot_model import RobotModel
-from ..core.vsa import (ActuatorMap, AugmentedKinematics, GammaPlan, Normalisation, Tracker,
-                        TrackingOptions, VsaProfile)
+from ..core.vsa import (ActuatorMap, AugmentedKinematics, GammaPlan, LoadedAugmentedKinematics,
+                        Normalisation, Tracker, TrackingOptions, VsaProfile)
+
+COMPLIANCE_MODELS = ("loaded", "p3")
 
 
 @dataclass
@@ -32,12 +39,17 @@ class VsaCase:
     duration: float              # robot seconds of plan time [0, 1]
     pauses_t: tuple              # plan times of the identification pauses
     probe_force: float           # N, the identification force
+    compliance_model: str = "p3"  # the tracker's C_x model: "p3" (eq 7) or "loaded"
 
 
 def build_vsa_case(name: str = "p3_vsa3r", options: TrackingOptions | None = None,
-                   c_max_n: float | None = None) -> VsaCase:
+                   c_max_n: float | None = None, compliance_model: str = "p3") -> VsaCase:
     """The case's objects; options: the Tracker's (default TrackingOptions(): gain K = 100,
-    tol 1e-8); c_max_n: a lower compliance limit than the profile's, normalised (SNS demo)."""
+    tol 1e-8); c_max_n: a lower compliance limit than the profile's, normalised (SNS demo);
+    compliance_model: "p3" (eq 7) or "loaded" (gravity stiffness included) for the tracker."""
+    if compliance_model not in COMPLIANCE_MODELS:
+        raise ValueError(f"compliance_model must be one of {COMPLIANCE_MODELS}, got "
+                         f"{compliance_model!r}")
     case = sd.case(name)
     cfg = sd.robot_config(case.robot)
     setup = cfg.setup(case.setup)
@@ -56,8 +68,10 @@ def build_vsa_case(name: str = "p3_vsa3r", options: TrackingOptions | None = Non
     lower = np.concatenate((robot.lower, prof.c_min))
     upper = np.concatenate((robot.upper, c_max))
     scale = np.concatenate((np.full(kin.m_p, norm.length), np.full(kin.m_c, plan.lambda2)))
-    tracker = Tracker(kin, act, lower, upper, scale, options or TrackingOptions())
+    resolved = kin if compliance_model == "p3" else LoadedAugmentedKinematics(robot, act)
+    tracker = Tracker(resolved, act, lower, upper, scale, options or TrackingOptions())
     q0 = np.concatenate((case.q_start, norm.joint_compliance_si(case.data["q_c_start_n"])))
     return VsaCase(case, norm, kin, act, plan, tracker, q0, list(setup.active_joints),
                    float(p.get("duration_s", 10.0)), tuple(float(t) for t in case.data["pauses_t"]),
-                   float(case.data.get("identification_force_n", 0.02)) * norm.force)
+                   float(case.data.get("identification_force_n", 0.02)) * norm.force,
+                   compliance_model)

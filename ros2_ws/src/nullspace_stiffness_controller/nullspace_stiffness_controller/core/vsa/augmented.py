@@ -42,6 +42,8 @@ def unsort_triu(v, m: int) -> np.ndarray:
 class AugmentedKinematics:
     """x(q) and J(q) of the augmented joint vector over a RobotModel's active joints."""
 
+    compliance_model = "p3"          # C_x = J C_q J^T (eq 7)
+
     def __init__(self, robot):
         self.robot = robot
         self.n_p = robot.n

@@ -1,5 +1,6 @@
-"""Figures of the P3 graph run: compliance ellipses at the pauses (identified, loaded model, plan)
-on the arm, and the tool tracking error [um] over plan time."""
+"""Figures of the P3 graph run: compliance ellipses at the pauses (identified, loaded model at the
+commanded compliances, P3's plan, P3's eq-7 compliances on the loaded arm) on the arm, and the
+tool tracking error [um] over plan time."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -19,7 +20,8 @@ def plot(summary: dict, tracking, outdir: Path) -> list[str]:
         th = np.cumsum(r["q_plan"][:3])
         pts = np.vstack(([0, 0], np.cumsum(np.c_[np.cos(th), np.sin(th)] * lengths[:, None], axis=0)))
         ax.plot(pts[:, 0], pts[:, 1], "-o", color="0.5", ms=3)
-        for key, style, col in (("C_identified", "-", "C3"), ("C_loaded", "--", "C0"), ("C_plan", ":", "k")):
+        for key, style, col in (("C_identified", "-", "C3"), ("C_loaded", "--", "C0"), ("C_plan", ":", "k"),
+                                ("C_p3_plan_on_loaded_arm", "-.", "C2")):
             C = r.get(key)
             if C is None:
                 continue
@@ -30,7 +32,9 @@ def plot(summary: dict, tracking, outdir: Path) -> list[str]:
     ax.set_aspect("equal"), ax.set_xlabel("x [m]"), ax.set_ylabel("z [m] (up)")
     ax.legend(fontsize=8)
     ax.set_title("P3 in the graph: arm at the pauses; compliance ellipses (semi-axes 2 sqrt(eig C_x) m^0.5 N^-0.5)\n"
-                 "identified (solid), loaded model (dashed), P3's plan (dotted)", fontsize=8)
+                 "identified (solid), loaded model at the commanded q_c (dashed), P3's plan (dotted), "
+                 "P3's eq-7 q_c on the loaded arm (dash-dot); streamer: "
+                 f"{summary.get('compliance_model', 'p3')}", fontsize=8)
     names = ["p3_ellipses.png"]
     fig.savefig(outdir / names[0], dpi=120), plt.close(fig)
     if tracking:

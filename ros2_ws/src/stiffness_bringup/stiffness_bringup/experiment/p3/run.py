@@ -1,10 +1,13 @@
 """``scripts/run_experiment.py --case p3``: P3's VSA plan end to end on the simulated 3R VSA arm.
 
     scripts/run_experiment.py --case p3 [--speed 0] [--duration S] [--force N] [--settle S]
-                              [--average S] [--pause-settle S] [--short] [--out runs/]
+                              [--average S] [--pause-settle S] [--compliance-model loaded|p3]
+                              [--short] [--out runs/]
 
 Starts graph ``vsa_experiment`` of stiffness_bringup.graphs (bag_recorder; vsa_plan_controller
-streaming phi_p = h(q)[:3] and k = 1/q_c of P3's plan; stiffness_identifier in the x-z plane;
+streaming phi_p = h(q)[:3] and k = 1/q_c of P3's plan, resolved with --compliance-model:
+"loaded" (default) so that the arm under gravity shows the plan's C_x, J (K_q + dg/dq)^-1 J^T =
+C_x(t), or "p3" = P3's eq (7) J C_q J^T, which omits dg/dq; stiffness_identifier in the x-z plane;
 sim_bridge with robot vsa3r in VSA mode, gravity on the springs uncompensated), all lock-stepped
 on the bridge's /clock, runs protocol.P3Protocol (at each pause: settle, tool position, C_x
 identified with +-F along x and z), stops the graph and writes runs/<timestamp>_p3/ with the
@@ -34,6 +37,9 @@ def parse(argv=None, default_out: Path = Path("runs")):
     ap.add_argument("--average", type=float, default=0.5, help="s of averaging per force")
     ap.add_argument("--pause-settle", type=float, default=1.0,
                     help="s at each pause before the tool position is measured")
+    ap.add_argument("--compliance-model", choices=("loaded", "p3"), default="loaded",
+                    help="the streamer's C_x model: loaded = J (K_q + dg/dq)^-1 J^T (the plan's "
+                         "C_x on the arm under gravity), p3 = P3's eq (7) J C_q J^T")
     args = ap.parse_args(argv)
     args.pauses, args.approach, args.start_settle, args.negatives = None, 2.0, 1.0, True
     if args.short:
@@ -62,14 +68,15 @@ def run(args, out_dir: Path) -> dict:
     from .protocol import P3Client, P3Options, P3Protocol
 
     out_dir.mkdir(parents=True, exist_ok=False)
-    vcase = build_vsa_case("p3_vsa3r")
+    vcase = build_vsa_case("p3_vsa3r", compliance_model=args.compliance_model)
     duration = args.duration or vcase.duration
     pauses = tuple(args.pauses or vcase.pauses_t)
     force = args.force or vcase.probe_force
     print(f"P3: plan over {duration:g} s of robot time, pauses at t = {list(pauses)}, probing "
           f"force +-{force:g} N along x and z (L = {vcase.norm.length:g} m, f_g = "
-          f"{vcase.norm.force:g} N)")
+          f"{vcase.norm.force:g} N), compliance_model {args.compliance_model}")
     stream = {"duration": float(duration), "pauses_t": [float(t) for t in pauses],
+              "compliance_model": args.compliance_model,
               "approach_time": float(args.approach), "settle_time": float(args.start_settle)}
     opt = graphs.GraphOptions(case="p3", speed=args.speed, gui=args.gui,
                               identify_settle=args.settle, identify_average=args.average,
@@ -86,17 +93,21 @@ def run(args, out_dir: Path) -> dict:
     done = case_run.run_graph(out_dir, opt, protocol, client_class=P3Client, switch_off=False)
     (rec, robot_time, bridge), codes, wall = done.result, done.codes, done.wall_s
     print("rebuilding the plan's knots for the reference models ...")
-    _, knots, _ = build_knots(vcase.tracker, vcase.plan, vcase.q_start, pauses)
+    _, knots, info = build_knots(vcase.tracker, vcase.plan, vcase.q_start, pauses)
+    eq7 = knots
+    if args.compliance_model != "p3":      # P3's eq-7 plan: what commanding its q_c would show
+        p3case = build_vsa_case("p3_vsa3r", compliance_model="p3")
+        eq7 = build_knots(p3case.tracker, p3case.plan, p3case.q_start, pauses)[1]
     vcase.duration = duration
     settings = {"short": bool(args.short), "speed": args.speed, "duration_s": duration,
                 "n_pauses": len(pauses), "force_n": force, "settle_s": args.settle,
                 "average_s": args.average, "pause_settle_s": args.pause_settle,
-                "negatives": args.negatives,
+                "negatives": args.negatives, "resolution": info,
                 "vsa_rate_max": float(robot_vsa("vsa3r").get("stiffness_rate_max", 5.0)),
                 "robot_time_s": robot_time, "wall_time_s": wall,
                 "speed_achieved": accounting.speed_achieved(robot_time, wall),
                 "bridge": bridge, "exit_codes": codes, "bag": "bag/", "events": rec.events}
-    summary = sm.build(rec, vcase, knots, settings)
+    summary = sm.build(rec, vcase, knots, settings, eq7)
     try:
         summary["figures"] = fg.plot(summary, rec.tracking, out_dir)
     except Exception as exc:  # noqa: BLE001 - the numbers stand without the figures

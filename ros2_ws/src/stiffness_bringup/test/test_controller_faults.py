@@ -4,6 +4,12 @@ sim_bridge killed with SIGKILL while the controller runs at real time: the contr
 reports ``joint_states stale`` in controller_state and /diagnostics, publishes no command while
 stale; a new bridge started in another pose gets a first command within 1 mrad of its
 joint_states (the controller re-initialises from the measured state, no jump to the old q_cmd).
+
+Every command is judged by its stamp (the controller's wall clock in wall mode, the same clock as
+the test's time.time()), never by when it reached the probe: under load the probe receives
+commands published before the kill long after it (seen: 400 "commands while stale" that were all
+stamped before the stale status). The 1 kHz streams are polled subscriptions (no executor
+dispatch in the probe, which was itself a third of a core of that load).
 """
 from __future__ import annotations
 
@@ -51,10 +57,11 @@ def test_bridge_sigkill_stale_no_commands_then_new_bridge_without_jump(probe_cla
         ctl.wait_for("started at", 60)
         probe = probe_class(g.domain_id)
         try:
+            # polled (taken when the test reads): depth for the longest gap between reads
             probe.subscribe("joint_commands", JointState, QoSProfile(
-                depth=1000, reliability=ReliabilityPolicy.RELIABLE), keep=20000)
+                depth=5000, reliability=ReliabilityPolicy.RELIABLE), keep=20000, polled=True)
             probe.subscribe("joint_states", JointState, QoSProfile(
-                depth=1000, reliability=ReliabilityPolicy.BEST_EFFORT), keep=5000)
+                depth=10, reliability=ReliabilityPolicy.BEST_EFFORT), record=False, polled=True)
             probe.subscribe("controller_state", ControllerState, keep=2000)
             probe.subscribe("/diagnostics", DiagnosticArray, keep=200)
             probe.wait_for_graph(publishers=["joint_commands", "controller_state",
@@ -63,27 +70,41 @@ def test_bridge_sigkill_stale_no_commands_then_new_bridge_without_jump(probe_cla
                 probe.latest("controller_state")), 30, "controller running")
             time.sleep(0.5)                                # self-motion: q_cmd leaves the start
             q_old = np.array(probe.latest("joint_commands").position)
+            t_kill = time.time()
             bridge.send_signal(signal.SIGKILL)
             bridge.proc.wait(10)
             st = probe.wait_for(lambda: (lambda s: s if s and s.status == S.STATUS_STALE and
                                          "joint_states stale" in s.status_reason else None)(
                 probe.latest("controller_state")), 10, "stale after SIGKILL")
+            # the controller's time of the status change: its first stale state after the kill
+            t_stale = stamp(next(m for m in probe.snapshot("controller_state")
+                                 if m.status == S.STATUS_STALE and stamp(m) >= t_kill))
             diag = probe.wait_for(lambda: next((d for d in reversed(probe.snapshot(
                 "/diagnostics")) if d.status and d.status[0].name == "nullspace_controller: loop"
                 and "joint_states stale" in d.status[0].message), None), 5, "stale diagnostics")
             assert diag.status[0].level == bytes([1])
-            n_cmd = probe.count("joint_commands")
+
+            def stale_commands(until=float("inf")):
+                return [c for c in probe.snapshot("joint_commands") if t_stale <= stamp(c) < until]
             time.sleep(0.5)
             probe.wait_for(lambda: probe.latest("controller_state") is not None, 1)
-            assert probe.count("joint_commands") == n_cmd, "commands published while stale"
+            assert not stale_commands(), "commands published while stale"
             assert ctl.alive
             assert probe.latest("controller_state").status == S.STATUS_STALE
             # a new bridge in another pose
             g.nodes.pop("sim_bridge").stop()                 # reaped (closes its log)
+            t_restart = time.time()     # no bridge between t_stale and here: no command either
             start_bridge(g, {"initial_positions": Q_NEW})
-            first = probe.wait_for(lambda: probe.count("joint_commands") > n_cmd, 30,
-                                   "commands to the new bridge") and \
-                probe.snapshot("joint_commands")[n_cmd]
+
+            def first_new():
+                return next((c for c in probe.snapshot("joint_commands")
+                             if stamp(c) > t_restart), None)
+            first = probe.wait_for(first_new, 30, "commands to the new bridge")
+            # delivery is in order: every command published before ``first`` is in by now
+            late = stale_commands(until=t_restart)
+            assert not late, (f"{len(late)} commands published while stale (stamps "
+                              f"{stamp(late[0]) - t_stale:.4f} s .. {stamp(late[-1]) - t_stale:.4f}"
+                              " s after the stale status)")
             q_first = np.array(first.position)
             q_new = np.array([Q_NEW[i] for i in (0, 3, 5)])
             jump = np.abs(q_first - q_new).max()

@@ -63,7 +63,11 @@ class CalibrationProcedure:
         self.bridge = bridge
         self.settle_time, self.average_time, self.rest_time = settle_time, average_time, rest_time
         self.progress = progress
-        self.joint_states = client.subscribe("joint_states", JointState, 100, keep=1)
+        # polled (read only in move_to): the bridge's 1 kHz (free running: faster) joint_states
+        # never go through the client's executor, which otherwise spent ~20 % of a core on
+        # them and starved the identifier of CPU (its queues overflowed under load)
+        self.joint_states = client.subscribe("joint_states", JointState, 10, record=False,
+                                             polled=True)
 
     def wait_ready(self, timeout: float = 30.0) -> None:
         """Discovery barrier: the bridge's topics and services and the identifier's service."""

@@ -101,25 +101,38 @@ class GraphRun:
     codes: dict           # exit code per node
     logs: dict            # log text per node
     wall_s: float         # s, start of the first node to the stop of the last
+    died: str | None = None   # keep_going: the first node that died (name, exit, log tail)
 
 
-def run_graph(out_dir: Path, opt: graphs.GraphOptions, protocol: Callable, **start) -> GraphRun:
+def run_graph(out_dir: Path, opt: graphs.GraphOptions, protocol: Callable,
+              keep_going: bool = False, **start) -> GraphRun:
     """Start the graph (start_graph(**start)), protocol(client, graph) -> result, check that no
     node died, close the client and stop every node (also on errors and Ctrl-C); logs in
-    out_dir/logs."""
+    out_dir/logs. While the protocol runs, every wait and call of the client fails at once
+    when a node process dies (RunnerClient.watch_processes). With ``keep_going`` a node that
+    died is reported in ``died`` instead of raised (the protocol reports its own failure in
+    its result: the runner still writes its summary)."""
     wall0 = time.monotonic()
     node = None
+    died = None
     with ProcessGraph(log_dir=out_dir / "logs") as graph:
         try:
             node = start_graph(graph, opt, **start)
+            if hasattr(node, "watch_processes"):
+                node.watch_processes(graph)
             result = protocol(node, graph)
-            check_alive(graph)
+            try:
+                check_alive(graph)
+            except NodeStartError as exc:
+                if not keep_going:
+                    raise
+                died = str(exc)
         finally:
             if node is not None:
                 node.close()
         codes = graph.stop()
         logs = {name: p.log() for name, p in graph.nodes.items()}
-    return GraphRun(result, codes, logs, time.monotonic() - wall0)
+    return GraphRun(result, codes, logs, time.monotonic() - wall0, died)
 
 
 def write_summary(out_dir: Path, summary: dict, report: str) -> None:

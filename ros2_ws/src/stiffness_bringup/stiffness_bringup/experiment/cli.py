@@ -3,6 +3,7 @@
     scripts/run_experiment.py [--case 1|2] [--excitation exc1|exc2|rotating|none]
                               [--objective offdiag|stiffness_error] [--speed FACTOR] [--out runs/]
                               [--gui] [--duration S] [--nullspace-speed RAD_PER_S] [--short]
+                              [--no-analysis] [--inject-fault kill:NODE@STEP[+S]]
 
 Starts the experiment graph of stiffness_bringup.graphs (sim_bridge at the case's q_in from the
 case registry, nullspace_controller with K_xd = diag(1e5, 1e5) N/m, stiffness_identifier and
@@ -14,6 +15,12 @@ the bag, summary.json, report.md and figures; prints P1's numbers beside ours.
 --speed is the bridge's real_time_factor: 1 (default) = wall-clock real time, k = k times real
 time, 0 = lockstep (the bridge waits for each command) as fast as the machine allows; every node
 follows the bridge's /clock.
+
+A step that fails (a node died, a call ran out of time) ends the protocol: every other node is
+stopped cleanly, the bag is finalised and analysed, summary.json / report.md name the failed
+step and its reason (ok: false) and the exit code is 1. --inject-fault (a test hook,
+experiment/faults.py) SIGKILLs a node of the graph S s of robot time into a protocol step, e.g.
+--inject-fault kill:stiffness_identifier@identify_in+0.5.
 """
 from __future__ import annotations
 
@@ -57,12 +64,29 @@ def parse(argv=None, default_out: Path = Path("runs")):
                          f"({SHORT['settle']} s); with --duration and --nullspace-speed it "
                          "exercises every mechanism in a few seconds of robot time")
     ap.add_argument("--no-progress", action="store_true")
+    ap.add_argument("--no-analysis", action="store_true",
+                    help="skip the offline analysis of the bag (analysis/ and its figures)")
     ap.add_argument("--calibrate-first", action="store_true",
                     help="calibrate the joint stiffness first (stiffness_bringup.calibration) "
                          "and run the case with the calibrated K_q")
+    ap.add_argument("--inject-fault", metavar="kill:NODE@STEP[+S]",
+                    help="fault injection (a test hook): SIGKILL node NODE of the graph S s of "
+                         "robot time into protocol step STEP (steps: wait_controller, settle, "
+                         "identify_in, excitation_start, motion, excitation_stop, "
+                         "identify_crossing, identify_halt); the run must then report the "
+                         "failed step and still finalise its bag and summary")
     args = ap.parse_args(argv)
     if args.speed < 0 or args.duration <= 0 or args.nullspace_speed <= 0:
         ap.error("--speed must be >= 0, --duration and --nullspace-speed > 0")
+    args.fault = None
+    if args.inject_fault:
+        from stiffness_bringup import graphs
+        from . import faults
+        from .protocol import STEPS
+        try:
+            args.fault = faults.parse(args.inject_fault, graphs.GRAPHS["experiment"], STEPS)
+        except ValueError as exc:
+            ap.error(str(exc))
     return args
 
 

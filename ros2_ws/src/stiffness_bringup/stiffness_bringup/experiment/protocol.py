@@ -7,16 +7,42 @@ identification there → halt → static identification at the end.
 Excitations: ``exc1`` / ``exc2`` hold P1's 74 N weight along x / y during the motion (the
 identifier's wavelet-column method, P1 Figs 12–13); ``rotating`` turns a 74 N force at constant
 magnitude and identifies the full K_x(t) online (RLS); ``none`` applies no force (tool drift check).
+
+Steps (``RunRecord.steps``, in order; a step may run more than once): STEPS. Each entry is
+{"step", "t_start", "t_end" (robot s), "ok", "reason"}; a step that fails ends the run with
+StepFailed naming the step and why (the runner still stops the graph, finalises the bag and
+writes the summary). Static identifications are bounded in robot time (identify_timeout).
 """
 from __future__ import annotations
 
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from nullspace_stiffness_controller.core.stiffness import paper_stiffness
 
-from .ros_client import RunnerClient
+from .ros_client import RunnerClient, RunnerError
+
+#: the protocol's step names, in run order (excitation_stop / identify_crossing /
+#: excitation_start run again at the zero crossing; motion resumes after it)
+STEPS = ("wait_controller", "settle", "identify_in", "excitation_start", "motion",
+         "excitation_stop", "identify_crossing", "identify_halt")
+
+
+def identify_timeout(settle: float, average: float, plateaus: int = 3) -> float:
+    """Robot time [s] a static identification may take before the step fails:
+    t_max = 5 s + 4 * plateaus * (settle + average) (measured: ~1.8 x the plateaus' sum, the
+    force ramps and the first sample included; the 5 s and the factor 4 are margin)."""
+    return 5.0 + 4.0 * plateaus * (float(settle) + float(average))
+
+
+class StepFailed(RunnerError):
+    """A protocol step failed: ``step`` and ``reason``."""
+
+    def __init__(self, step: str, reason: str):
+        super().__init__(f"step {step} failed: {reason}")
+        self.step, self.reason = step, reason
 
 
 @dataclass
@@ -25,6 +51,7 @@ class ProtocolOptions:
     duration: float = 40.0      # s of robot time with null-space motion (P1: 200 x 0.2 s)
     settle: float = 1.0         # s before the first identification (start-up transients)
     pause_at_crossing: bool = True
+    identify_timeout: float = identify_timeout(0.4, 0.3)   # s of robot time per identify
 
 
 @dataclass
@@ -43,6 +70,7 @@ class RunRecord:
     tcp_measured: list = field(default_factory=list)  # (t, xyz) from the bridge (m)
     crossing_time: float | None = None
     events: list = field(default_factory=list)
+    steps: list = field(default_factory=list)        # see STEPS: one entry per step run
 
 
 class Protocol:
@@ -54,11 +82,32 @@ class Protocol:
         self.rec = RunRecord()
         self.progress = progress
         self._seen = 0
+        self.current: dict | None = None   # the running step's entry (the fault injector's look)
 
     def log(self, text: str) -> None:
         self.rec.events.append({"t": self.node.now(), "event": text})
         if self.progress is not None:
             self.progress.write(f"[{self.node.now():7.2f} s] {text}")
+
+    @contextmanager
+    def step(self, name: str):
+        """Record step ``name``; a RunnerError inside fails it (StepFailed with the reason)."""
+        entry = {"step": name, "t_start": self.node.now(), "t_end": None, "ok": None,
+                 "reason": None}
+        self.rec.steps.append(entry)
+        self.current = entry
+        try:
+            yield entry
+        except StepFailed:
+            raise
+        except RunnerError as exc:
+            entry.update(t_end=self.node.now(), ok=False, reason=str(exc))
+            self.log(f"step {name} FAILED: {exc}")
+            raise StepFailed(name, str(exc)) from None
+        except BaseException as exc:   # a bug or Ctrl-C: recorded, not translated
+            entry.update(t_end=self.node.now(), ok=False, reason=f"{type(exc).__name__}: {exc}")
+            raise
+        entry.update(t_end=self.node.now(), ok=True)
 
     # --- pieces -------------------------------------------------------------------------------
     def wait_for_controller(self) -> None:
@@ -68,7 +117,8 @@ class Protocol:
 
     def identify(self, moment: str) -> None:
         self.log(f"static identification ({moment})")
-        est = self.node.identify()  # the identifier's settle_time / average_time
+        # the identifier's settle_time / average_time; bounded in robot time
+        est = self.node.identify(robot_timeout=self.opt.identify_timeout)
         K = np.reshape(est.stiffness.data, (2, 2))
         self.rec.identified[moment] = K
         self.rec.estimates[moment] = {
@@ -151,32 +201,48 @@ class Protocol:
 
     # --- the whole run ------------------------------------------------------------------------
     def run(self) -> RunRecord:
-        self.wait_for_controller()
-        self.node.sleep_robot(self.opt.settle)
-        self.rec.q["in"] = np.array(self.node.state.position_command)
-        self.identify("in")
-        self.node.drain()
+        """The whole protocol (see the module docstring); StepFailed if a step fails (the
+        record so far stays in ``self.rec``)."""
+        with self.step("wait_controller"):
+            self.wait_for_controller()
+        with self.step("settle"):
+            self.node.sleep_robot(self.opt.settle)
+            self.rec.q["in"] = np.array(self.node.state.position_command)
+        with self.step("identify_in"):
+            self.identify("in")
+            self.node.drain()
         self.node.record_states = True
-        self.start_excitation()
+        with self.step("excitation_start"):
+            self.start_excitation()
         self.moved = 0.0
         while self.moved < self.opt.duration - 1e-3:
-            self.moved += self.move(self.opt.duration - self.moved)
+            with self.step("motion"):
+                self.moved += self.move(self.opt.duration - self.moved)
             if self.rec.crossing_time is not None and "crossing" not in self.rec.identified \
                     and self.opt.pause_at_crossing:
                 self.log(f"k_x12 (eq 8) crossed zero at {self.moved:.2f} s of motion: pausing")
-                self.stop_excitation()
-                self.identify("crossing")
-                self.start_excitation()
+                with self.step("excitation_stop"):
+                    self.stop_excitation()
+                with self.step("identify_crossing"):
+                    self.identify("crossing")
+                with self.step("excitation_start"):
+                    self.start_excitation()
         self.log(f"halt after {self.moved:.2f} s of null-space motion")
-        self.stop_excitation()
-        self._take_states()
+        with self.step("excitation_stop"):
+            self.stop_excitation()
+            self._take_states()
         self.node.record_states = False
-        self.rec.q["halt"] = np.array(self.node.state.position_command)
-        self.identify("halt")
-        self.node.drain()
+        with self.step("identify_halt"):
+            self.rec.q["halt"] = np.array(self.node.state.position_command)
+            self.identify("halt")
+            self.node.drain()
+        self.collect_poses()
+        return self.rec
+
+    def collect_poses(self) -> None:
+        """The measured tool positions recorded during the motion into the record."""
         with self.node.lock:
             self.rec.tcp_measured = [(t, p.tolist()) for t, p in self.node.poses]
-        return self.rec
 
 
 class _Crossing(Exception):

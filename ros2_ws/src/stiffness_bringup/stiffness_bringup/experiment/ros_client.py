@@ -10,8 +10,18 @@ polled subscription (GraphClient ``polled=True``) of a low-rate topic -- control
 stiffness_estimate and bridge_status (on change) -- read when the protocol looks (every 0.1 s
 of wall time while moving, every 20 ms while waiting), with queues that cover the longest gap
 between reads (a service call of a few robot seconds).
+
+Faults: every wait and every service call polls the client's ``watchers`` (callables that raise
+RunnerError: a node process of the graph died, see ``watch_processes``; or act: the fault
+injector of faults.py). A service call also fails when its server leaves the graph
+(``SERVER_GONE`` s without a ready server) or, with ``robot_timeout``, when that much robot time
+passes without an answer -- a bound that does not depend on the machine's speed. A crashed
+identifier thus fails the step within one poll, never hangs the run.
 """
 from __future__ import annotations
+
+import signal
+import time
 
 import numpy as np
 
@@ -20,6 +30,20 @@ from stiffness_bringup.testing.graph_client import GraphClient, GraphTimeout, st
 
 #: queue depths of the polled taps: 1000 messages = 10 s of robot time at 100 Hz
 TAP_DEPTH = 1000
+#: s of wall time a pending call's server may be missing from the graph before the call fails
+SERVER_GONE = 1.0
+#: s of wall time between two looks while a service call is pending
+CALL_POLL = 0.02
+
+
+def exit_description(code: int | None) -> str:
+    """'exit 1' / 'killed by SIGKILL' for a process's return code."""
+    if code is not None and code < 0:
+        try:
+            return f"killed by {signal.Signals(-code).name}"
+        except ValueError:
+            return f"killed by signal {-code}"
+    return f"exit {code}"
 
 
 class RunnerError(RuntimeError):
@@ -42,6 +66,7 @@ class RunnerClient(GraphClient):
         from stiffness_msgs.msg import ControllerState, StiffnessEstimate
 
         super().__init__(domain_id, name="experiment_runner", use_sim_time=True, threads=1)
+        self.watchers: list = []   # called on every poll of a wait or call (see the docstring)
         self.record_states = False
         self.record_poses = False   # only while the arm moves with no identification running
         self.states: list = []
@@ -85,7 +110,39 @@ class RunnerClient(GraphClient):
         status = self.latest("bridge_status")
         return {} if status is None else {kv.key: kv.value for kv in status.values}
 
+    # --- watchers ------------------------------------------------------------------------------
+    def watch(self, what: str = "") -> None:
+        """Run every watcher; a RunnerError of one names ``what`` was being waited for."""
+        for watcher in list(self.watchers):
+            try:
+                watcher()
+            except RunnerError as exc:
+                if not what:
+                    raise
+                head, sep, rest = str(exc).partition("\n")   # the context on the first line
+                raise RunnerError(f"{head} while waiting for {what}{sep}{rest}") from None
+
+    def watch_processes(self, graph) -> None:
+        """Fail any wait or call at once when a node process of ``graph`` (a ProcessGraph) has
+        exited: RunnerError '<node> died (killed by SIGKILL); log: ...'."""
+        def check():
+            dead = graph.dead()
+            if dead:
+                p = dead[0]
+                tail = p.log_tail(8).strip()
+                raise RunnerError(f"{p.name} died ({exit_description(p.proc.returncode)})"
+                                  + (f"\nits log ends:\n{tail}" if tail else ""))
+        self.watchers.append(check)
+
     # --- waits (RunnerError instead of GraphTimeout: the runner reports the failed step) -------
+    def wait_for(self, predicate, timeout: float = 20.0, what: str = "condition",
+                 poll: float = 0.01):
+        """GraphClient.wait_for with the watchers run before each look."""
+        def watched():
+            self.watch(what)
+            return predicate()
+        return super().wait_for(watched, timeout, what, poll)
+
     def wait_until(self, predicate, timeout_wall: float, what: str, poll: float = 0.02):
         try:
             return self.wait_for(predicate, timeout_wall, what, poll)
@@ -94,8 +151,12 @@ class RunnerClient(GraphClient):
 
     def sleep_robot(self, seconds: float, on_tick=None, wall_timeout: float | None = None,
                     tick: float = 0.1) -> None:
+        def watched(elapsed):
+            self.watch(f"{seconds:.2f} s of robot time to pass")
+            if on_tick is not None:
+                on_tick(elapsed)
         try:
-            super().sleep_robot(seconds, on_tick, wall_timeout, tick)
+            super().sleep_robot(seconds, watched, wall_timeout, tick)
         except GraphTimeout as exc:
             raise RunnerError(str(exc)) from None
 
@@ -121,12 +182,58 @@ class RunnerClient(GraphClient):
 
     # --- calls --------------------------------------------------------------------------------
     def call(self, srv_type, name: str, request, timeout: float = 120.0, attempts: int = 1,
-             service_timeout: float | None = 30.0):
-        """Blocking service call from the main thread (the executor thread delivers the answer)."""
-        try:
-            return super().call(srv_type, name, request, timeout, attempts, service_timeout)
-        except GraphTimeout as exc:
-            raise RunnerError(str(exc)) from None
+             service_timeout: float | None = 30.0, robot_timeout: float | None = None):
+        """Blocking service call from the main thread (the executor thread delivers the answer).
+
+        Waits up to ``service_timeout`` wall s for the server, then up to ``timeout`` wall s
+        (and, if given, ``robot_timeout`` s of robot time) for the answer; fails at once with
+        RunnerError when a watcher raises (a node died) or when the server has been gone from
+        the graph for SERVER_GONE s. ``attempts`` > 1 re-sends after ``timeout / attempts``
+        (idempotent services only)."""
+        client = self._client(srv_type, name)
+        wait = timeout if service_timeout is None else service_timeout
+        deadline = time.monotonic() + wait
+        while not client.service_is_ready():
+            self.watch(f"service {name}")
+            if time.monotonic() > deadline:
+                raise RunnerError(f"service {name} not available within {wait:.0f} s")
+            time.sleep(CALL_POLL)
+        per_try = timeout / max(1, attempts)
+        t0 = self.now()
+        for _ in range(max(1, attempts)):
+            future = client.call_async(request)
+            try:
+                if self._await(future, client, name, per_try, t0, robot_timeout):
+                    return future.result()
+            except RunnerError:
+                client.remove_pending_request(future)
+                raise
+            client.remove_pending_request(future)
+        raise RunnerError(f"service {name} did not answer within {timeout:.0f} s"
+                          + (f" ({attempts} attempts)" if attempts > 1 else ""))
+
+    def _await(self, future, client, name: str, wall: float, t0: float,
+               robot_timeout: float | None) -> bool:
+        """True once ``future`` is done; False after ``wall`` s; RunnerError on a fault."""
+        deadline = time.monotonic() + wall
+        gone_since = None
+        while not future.done():
+            self.watch(f"the answer of {name}")
+            now = time.monotonic()
+            if client.service_is_ready():
+                gone_since = None
+            elif gone_since is None:
+                gone_since = now
+            elif now - gone_since > SERVER_GONE:
+                raise RunnerError(f"the server of {name} left the graph while the call was "
+                                  "pending")
+            if robot_timeout is not None and self.now() - t0 > robot_timeout:
+                raise RunnerError(f"service {name} did not answer within {robot_timeout:.1f} s "
+                                  "of robot time")
+            if now > deadline:
+                return False
+            time.sleep(CALL_POLL)
+        return True
 
     def trigger(self, name: str, timeout: float = 120.0) -> str:
         res = super().trigger(name, timeout)
@@ -139,12 +246,15 @@ class RunnerClient(GraphClient):
         if not res.success:
             raise RunnerError(f"enable({on}): {res.message}")
 
-    def identify(self, settle: float = 0.0, average: float = 0.0, timeout: float = 300.0):
+    def identify(self, settle: float = 0.0, average: float = 0.0, timeout: float = 300.0,
+                 robot_timeout: float | None = None):
+        """The identifier's static identification (zero force, then P1's Exc.#1 and Exc.#2);
+        settle / average 0 = the identifier's settle_time / average_time. ``robot_timeout``:
+        s of robot time to wait for the answer (see ``call``)."""
         from stiffness_msgs.srv import Identify
-        # zero-force reference, then P1's Exc.#1 and Exc.#2 (the identifier's default plan)
         req = Identify.Request(include_negatives=False, include_zero=True, settle_time=settle,
                                average_time=average)
-        res = self.call(Identify, "identify", req, timeout)
+        res = self.call(Identify, "identify", req, timeout, robot_timeout=robot_timeout)
         if not res.success:
             raise RunnerError(f"identify: {res.message}")
         return res.estimate

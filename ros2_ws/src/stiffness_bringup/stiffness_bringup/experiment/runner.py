@@ -5,10 +5,18 @@ The summary's run figures (accounting.py): speed_achieved (robot / wall time, st
 shutdown included), cpu_per_node (fraction of one core per process over the protocol, the runner
 itself as ``experiment_runner``), lockstep_timeouts (the bridge's counter) and messages
 (published vs recorded per topic).
+
+Faults: a step that fails (a node died, a call timed out, a service refused; protocol.StepFailed)
+ends the protocol but not the run: the graph is stopped cleanly (the recorder finalises the
+bag), the bag is analysed, and summary.json / report.md are written with the step and its
+reason (``failed_step``, ``steps``, check ``protocol_completed``) and ``ok: false``; the exit code
+is then 1. ``ok`` = every step done and every node exited 0 (the acceptance checks are reported
+beside it; CI asserts them). ``--inject-fault`` (faults.py) provokes such a failure on purpose.
 """
 from __future__ import annotations
 
 import os
+import sys
 from dataclasses import replace
 from pathlib import Path
 
@@ -18,8 +26,9 @@ from stiffness_bringup import graphs
 from stiffness_bringup.process_graph import ProcessGraph, cpu_fractions, proc_usage
 
 from . import accounting, case_data, case_run
+from .faults import FaultInjector
 from .gamma import chatter_free_gamma
-from .protocol import Protocol, ProtocolOptions
+from .protocol import Protocol, ProtocolOptions, StepFailed, identify_timeout
 from .summary import build_comparison, format_table, markdown_table
 
 
@@ -49,24 +58,45 @@ def run(args, out_dir: Path) -> dict:
         opt = replace(opt, identify_settle=SHORT["identify_settle"],
                       identify_average=SHORT["identify_average"])
         popt = replace(popt, settle=SHORT["settle"])
+    popt = replace(popt, identify_timeout=identify_timeout(opt.identify_settle,
+                                                           opt.identify_average))
     model, K_q = case.model, case.K_q if calibrated is None else calibrated.K_q
+    fault = getattr(args, "fault", None)
 
     def protocol(node, graph):
         from .progress import Progress
         usage0 = usage(graph)
         progress = Progress(args.duration, enabled=not args.no_progress)
+        proto = Protocol(node, model, K_q, popt, progress, forces=case.excitations)
+        injector = None
+        if fault is not None:
+            injector = FaultInjector(fault, lambda: proto.current, node.now,
+                                     lambda name, sig: graph.nodes[name].send_signal(sig),
+                                     proto.log)
+            node.watchers.insert(0, injector)   # before the dead-process watcher
+        failed = None
         try:
-            rec = Protocol(node, model, K_q, popt, progress, forces=case.excitations).run()
-            robot_time = node.now()
-            return rec, robot_time, cpu_fractions(usage0, usage(graph)), node.bridge_counters()
+            rec = proto.run()
+        except StepFailed as exc:
+            rec, failed = proto.rec, {"step": exc.step, "reason": exc.reason}
+            proto.collect_poses()
         finally:
             progress.close()
+        robot_time = node.now()
+        return (rec, robot_time, cpu_fractions(usage0, usage(graph)), node.bridge_counters(),
+                failed, injector)
 
-    done = case_run.run_graph(out_dir, opt, protocol)
-    (rec, robot_time, cpu, status), codes, wall = done.result, done.codes, done.wall_s
+    done = case_run.run_graph(out_dir, opt, protocol, keep_going=True)
+    (rec, robot_time, cpu, status, failed, injector) = done.result
+    codes, wall = done.codes, done.wall_s
     run_figures = _run_figures(robot_time, wall, cpu, status, done.logs)
-    analysis = _analyse(bag_dir, out_dir / "analysis")
-    summary = summarise(args, opt, rec, model, K_q, robot_time, wall, codes, analysis)
+    analysis = ({"error": "skipped (--no-analysis)", "figures": []}
+                if getattr(args, "no_analysis", False) else _analyse(bag_dir, out_dir / "analysis"))
+    # a node that died in a step failed that step already (its exit code stays in the summary)
+    summary = summarise(args, opt, rec, model, K_q, robot_time, wall, codes, analysis,
+                        failed=failed, died=None if failed else done.died)
+    if injector is not None:
+        summary["fault_injected"] = injector.describe()
     summary.update(run_figures)
     calibration_lines = []
     if calibrated is not None:
@@ -78,6 +108,8 @@ def run(args, out_dir: Path) -> dict:
                            _check_lines(summary) + calibration_lines, out_dir,
                            f"bag/, summary.json, report.md, analysis/ "
                            f"({len(analysis.get('figures', []))} figures)")
+    for line in _failure_lines(summary):
+        print(f"run_experiment: {line}", file=sys.stderr)
     return summary
 
 
@@ -121,7 +153,10 @@ def _drift(rows, ref) -> float | None:
     return float(np.max(np.linalg.norm(a - np.asarray(ref, dtype=float), axis=1)))
 
 
-def summarise(args, opt, rec, model, K_q, robot_time, wall, codes, analysis) -> dict:
+def summarise(args, opt, rec, model, K_q, robot_time, wall, codes, analysis, failed=None,
+              died=None) -> dict:
+    """summary.json's content. ``failed``: {"step", "reason"} of the step that ended the run
+    (None: every step done); ``died``: a node that died after the last step (its message)."""
     comparison = build_comparison(args.case, model, K_q, rec.q, rec.identified)
     obj = np.asarray(rec.objective, dtype=float)
     k12 = np.asarray(rec.k12_paper, dtype=float)
@@ -148,17 +183,23 @@ def summarise(args, opt, rec, model, K_q, robot_time, wall, codes, analysis) -> 
         "identified_halt_vs_compliance": halt.get("identified_vs_compliance"),
         "identified_halt_vs_compliance_per_entry": halt.get("identified_vs_compliance_per_entry"),
         "estimates": rec.estimates, "segments": rec.segments, "events": rec.events,
+        "steps": rec.steps, "failed_step": failed, "node_died": died,
         "exit_codes": codes, "analysis": {k: analysis.get(k) for k in ("figures", "missing", "error")
                                           if k in analysis},
     }
     summary["checks"] = checks(summary)
-    summary["ok"] = True
+    summary["ok"] = (summary["checks"]["protocol_completed"]
+                     and summary["checks"]["nodes_exited_cleanly"])
     return summary
 
 
 def checks(s: dict) -> dict:
-    """The run's acceptance figures (CI asserts them on a short run)."""
+    """The run's acceptance figures (CI asserts them on a short run), and whether the run
+    completed: every step done (protocol_completed), every node exit code 0."""
     out = {
+        "protocol_completed": s.get("failed_step") is None,
+        "nodes_exited_cleanly": all(c == 0 for c in (s.get("exit_codes") or {}).values())
+        and s.get("node_died") is None,
         "objective_fell_25pct": s["objective_fall"] is not None and s["objective_fall"] >= 0.25,
         "k12_changed_sign": bool(s["k12_sign_changed"]),
         "identified_halt_within_5pct_of_compliance": (
@@ -171,16 +212,36 @@ def checks(s: dict) -> dict:
     return out
 
 
+def _failure_lines(s: dict) -> list[str]:
+    """The failed step and its reason, and the nodes that did not exit 0 ([] for a good run)."""
+    lines = []
+
+    def first(text):
+        return ((text or "").strip().splitlines() or [""])[0]
+    if s.get("failed_step"):
+        lines.append(f"RUN FAILED at step {s['failed_step']['step']}: "
+                     f"{first(s['failed_step']['reason'])}")
+    if s.get("node_died"):
+        lines.append(f"node died after the last step: {first(s['node_died'])}")
+    bad = {n: c for n, c in (s.get("exit_codes") or {}).items() if c != 0}
+    if bad:
+        lines.append("nodes that did not exit 0: " + ", ".join(
+            f"{n} ({c})" for n, c in bad.items()))
+    return lines
+
+
 def _check_lines(s: dict) -> list[str]:
     fmt = lambda v, k=1.0, u="": "—" if v is None else f"{v * k:.4g}{u}"  # noqa: E731
-    lines = [f"objective u: {fmt(s['objective_first'])} -> {fmt(s['objective_last'])} "
-             f"(fall {fmt(s['objective_fall'], 100, ' %')})",
-             f"k_x12 (eq 8): {fmt(s['k12_paper_first'], 1e-3)} -> {fmt(s['k12_paper_last'], 1e-3)} "
-             f"N/mm; zero crossing at {fmt(s['crossing_time_s'], 1, ' s')} robot time",
-             f"tool drift: model {fmt(s['tool_drift_model_m'], 1e3, ' mm')}, measured "
-             f"{fmt(s['tool_drift_measured_m'], 1e3, ' mm')} ({s['tool_drift_measured_note']})",
-             f"robot time {s['robot_time_s']:.1f} s in {s['wall_time_s']:.1f} s wall "
-             f"(x{fmt(s['speed_achieved'])})"]
+    lines = _failure_lines(s)
+    lines += [f"objective u: {fmt(s['objective_first'])} -> {fmt(s['objective_last'])} "
+              f"(fall {fmt(s['objective_fall'], 100, ' %')})",
+              f"k_x12 (eq 8): {fmt(s['k12_paper_first'], 1e-3)} -> "
+              f"{fmt(s['k12_paper_last'], 1e-3)} N/mm; zero crossing at "
+              f"{fmt(s['crossing_time_s'], 1, ' s')} robot time",
+              f"tool drift: model {fmt(s['tool_drift_model_m'], 1e3, ' mm')}, measured "
+              f"{fmt(s['tool_drift_measured_m'], 1e3, ' mm')} ({s['tool_drift_measured_note']})",
+              f"robot time {s['robot_time_s']:.1f} s in {s['wall_time_s']:.1f} s wall "
+              f"(x{fmt(s['speed_achieved'])})"]
     if s.get("cpu_per_node"):
         lines.append("CPU per process (% of one core): " + ", ".join(
             f"{name} {100 * v:.0f}" for name, v in s["cpu_per_node"].items()))
@@ -197,16 +258,31 @@ def _check_lines(s: dict) -> list[str]:
     return lines
 
 
+def _step_lines(s: dict) -> list[str]:
+    """One line per step run; a failed step's full reason (node log tail too) below it."""
+    fmt = lambda v: "—" if v is None else f"{v:.2f} s"  # noqa: E731
+    out = []
+    for e in s.get("steps") or []:
+        state = "done" if e["ok"] else "**FAILED**" if e["ok"] is False else "not finished"
+        out.append(f"- {e['step']}: {fmt(e['t_start'])} -> {fmt(e['t_end'])}: {state}")
+        if e.get("reason"):
+            out += ["", "  ```", *[f"  {line}" for line in e["reason"].strip().splitlines()],
+                    "  ```"]
+    return out
+
+
 def report_markdown(s: dict) -> str:
     """The run's page: the side-by-side table first, then the checks, then the figures inline."""
     figs = [f"![{f}](analysis/{f})" for f in s["analysis"].get("figures") or []]
     return "\n".join([
         f"# Run: CASE#{s['case']}, excitation {s['excitation']}, objective {s['objective']}", "",
+        *[f"**{line}**\n" for line in _failure_lines(s)],
         markdown_table(s["comparison"]), "",
         "Simulated SIA10F (PyBullet, joint springs K_q = diag(4.92e4, 1.84e4, 5.5e3) N·m/rad), "
         "K_xd = diag(1e5, 1e5) N/m. 'identified' = static least squares from the emulated laser "
         "sensors: zero force, then 74 N along x and along y (P1's Exc.#1, Exc.#2). Times are "
         "robot (simulation) time.", "",
         "## Checks", "", *[f"- {line}" for line in _check_lines(s)], "",
+        "## Steps (robot time)", "", *_step_lines(s), "",
         "## Figures (robot time)", "", *[f + "\n" for f in figs],
         "Full offline analysis of the bag: [analysis/report.md](analysis/report.md)", ""])

@@ -52,7 +52,10 @@ def bridge():
         # same time on this machine may land on the same domain. A second joint_states
         # publisher means exactly that: start again elsewhere.
         for _attempt in range(4):
-            graph = ProcessGraph(domain_id=pick_domain_id(random.SystemRandom().randrange(1 << 30)))
+            try:   # the domain's lock file decides (a concurrent test may hold this one)
+                graph = ProcessGraph(domain_id=pick_domain_id(random.SystemRandom().randrange(1 << 30)))
+            except RuntimeError:
+                continue
             made.append(graph)
             proc = graph.start_node("robot_sim_bridge", "sim_bridge", params=params or {},
                                     params_file=graphs.config_path("robot_sim_bridge", config)

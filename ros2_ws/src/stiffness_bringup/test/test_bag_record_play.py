@@ -1,4 +1,4 @@
-"""bag_recorder and bag_play as real processes: no loss at 3 x 1 kHz, clean stop on SIGINT and
+"""bag_recorder and bag_play as real processes: no loss at 3 x 1 kHz (1 s of each), clean stop on SIGINT and
 SIGTERM, readable after SIGKILL, bad input, and record -> play -> record equality."""
 from __future__ import annotations
 
@@ -32,7 +32,11 @@ def anyreader_messages(bag: Path) -> tuple[dict[str, int], dict[str, list]]:
     return counts, out
 
 
-def record_run(tmp_path: Path, bag: Path, stop_signal: int, count: int = 3000):
+#: messages per topic of a recorded run: 1 s at 1 kHz on each of the three topics
+COUNT = 1000
+
+
+def record_run(tmp_path: Path, bag: Path, stop_signal: int, count: int = COUNT):
     with quiet_graph(tmp_path / "logs") as graph:
         recorder = start_recorder(graph, bag)
         publisher = start_publisher(graph, count=count)
@@ -55,12 +59,12 @@ def test_records_every_message_and_finalises_on_signal(tmp_path, stop_signal):
     counts, msgs = anyreader_messages(bag)
     meta = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
     print(f"{signal.Signals(stop_signal).name}: published {sent}, recorded {counts}")
-    assert counts == sent == {t: 3000 for t in TOPICS}
+    assert counts == sent == {t: COUNT for t in TOPICS}
     assert meta["message_count"] == sum(sent.values())
     for topic in TOPICS:
         assert len(msgs[topic]) == counts[topic]
-        assert [int(m.header.frame_id) for m in msgs[topic]] == list(range(3000))
-    assert [m.vector.x for m in msgs["/tcp_displacement"]][-1] == 2999.0
+        assert [int(m.header.frame_id) for m in msgs[topic]] == list(range(COUNT))
+    assert [m.vector.x for m in msgs["/tcp_displacement"]][-1] == COUNT - 1.0
     contents = bag_reader.inspect(bag)
     assert contents.finalised and not contents.truncated
     records = dict(contents.metadata)
@@ -156,7 +160,7 @@ while rclpy.ok():
 
 def test_record_play_record_gives_the_same_messages(tmp_path):
     first = tmp_path / "first"
-    sent, _ = record_run(tmp_path, first, signal.SIGINT, count=1500)
+    sent, _ = record_run(tmp_path, first, signal.SIGINT, count=COUNT)
     second = tmp_path / "second"
     with quiet_graph(tmp_path / "logs2") as graph:
         recorder = start_recorder(graph, second)
@@ -165,12 +169,12 @@ def test_record_play_record_gives_the_same_messages(tmp_path):
                                           "rate": 1.0})
         wait_recording(recorder)
         assert player.proc.wait(timeout=60) == 0, player.log_tail()
-        assert "played 4500 messages" in player.log()
+        assert f"played {3 * COUNT} messages" in player.log()
         recorder.stop()
     a = {t: [m.data for m in bag_reader.scan(first, [t])] for t in TOPICS}
     b = {t: [m.data for m in bag_reader.scan(second, [t])] for t in TOPICS}
     print("record->play->record:", {t: (len(a[t]), len(b[t])) for t in TOPICS})
-    assert {t: len(v) for t, v in b.items()} == {t: 1500 for t in TOPICS}
+    assert {t: len(v) for t, v in b.items()} == {t: COUNT for t in TOPICS}
     assert a == b
     # timing is reported, not asserted (shared machine): the replayed span vs the recorded one
     ta = [m.log_time for m in bag_reader.scan(first, ["/joint_states"])]

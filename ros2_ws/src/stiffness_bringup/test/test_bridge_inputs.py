@@ -4,6 +4,8 @@ import math
 
 import pytest
 
+from stiffness_bringup.testing.graph_client import stamp_of
+
 Q0_S = 0.6  # CASE#1 q_in, joint_s (rad)
 Q0_U = -1.7
 
@@ -105,7 +107,12 @@ def test_lock_at_run_time_zero_sensor_and_reset(bridge):
     probe.wait_sim(0.3)
     assert abs(_position(probe, 3) - Q0_U) > 1e-4  # compliant again, deflected by the load
     assert probe.call(Trigger, "reset", Trigger.Request()).success
-    probe.wait_sim(0.2)
+    # the reset's own sim time: the first applied_wrench without the load (a starved client's
+    # view of the bridge can lag by more than a wait_sim margin, so count from the reset itself)
+    t_reset = probe.wait_until(lambda: (lambda w: stamp_of(w) if w is not None and
+                                        w.wrench.force.y == 0.0 else None)(
+        probe.latest_msgs["applied_wrench"]), 20, "applied_wrench cleared by the reset")
+    probe.wait_until(lambda: probe.sim_time() >= t_reset + 0.2, 30, "0.2 s after the reset")
     js = probe.latest()
     assert js.position[0] == pytest.approx(Q0_S, abs=1e-9)
     assert js.position[3] == pytest.approx(Q0_U, abs=1e-9)

@@ -111,6 +111,20 @@ def commands_during(probe, seconds: float) -> list[JointState]:
     return [m for m in probe.snapshot("joint_commands") if t0 <= cmd_stamp(m) <= t1]
 
 
+def moved_since(probe, t0: float, timeout: float = 20.0) -> float:
+    """Wait until the commands stamped after wall time ``t0`` have moved by more than 10 um of
+    joint angle from the first of them (a condition, not a fixed wall window: under load the
+    first 0.2 s after a (re)start may hold few commands, and null-space motion ramps up from 0
+    over ``nullspace_ramp_time``); returns how far they moved [rad]."""
+    def moved():
+        cmds = [c for c in probe.snapshot("joint_commands") if cmd_stamp(c) >= t0]
+        if len(cmds) < 2:
+            return None
+        d = float(np.linalg.norm(np.subtract(cmds[-1].position, cmds[0].position)))
+        return d if d > 1e-5 else None
+    return probe.wait_for(moved, timeout, "joint_commands moving")
+
+
 def assert_flowing(probe, cmds: list[JointState]) -> None:
     """The loop never stopped: the commands this (slower, lossy best-effort) Python subscriber
     got cover the window without a long gap, and the node's own command rate is printed. Only
@@ -183,8 +197,7 @@ def test_watchdog_holds_and_resumes(wall):
     (drop_u) from a source that is still there: stale, the command is held exactly."""
     g, probe, ctl, mode = wall
     wait_status(probe, S.STATUS_OK)
-    moving = commands_during(probe, 0.2)
-    assert np.linalg.norm(np.subtract(moving[-1].position, moving[0].position)) > 1e-5
+    assert moved_since(probe, time.time()) > 1e-5
     for fake, fragment in (("pause", "stale"), ("drop_u", "missing active joint(s) ['joint_u']")):
         mode.publish(String(data=fake))
         st = wait_status(probe, S.STATUS_STALE, fragment)
@@ -206,8 +219,7 @@ def test_watchdog_holds_and_resumes(wall):
             assert all(not any(c.velocity) for c in held)
         mode.publish(String(data="run"))
         wait_status(probe, S.STATUS_OK)
-        resumed = commands_during(probe, 0.2)
-        assert np.linalg.norm(np.subtract(resumed[-1].position, resumed[0].position)) > 1e-5
+        assert moved_since(probe, time.time()) > 1e-5
         if fake == "pause":
             first = min((c for c in probe.snapshot("joint_commands") if cmd_stamp(c) > t_stale),
                         key=cmd_stamp)
@@ -228,8 +240,7 @@ def test_enable_service_switches_nullspace_motion(wall):
     assert np.abs(q - q[0]).max() < 1e-9                   # primary task only: tool already at x_d
     res = probe.call(SetBool, "/enable", SetBool.Request(data=True))
     wait_status(probe, S.STATUS_OK)
-    moving = commands_during(probe, 0.2)
-    assert np.linalg.norm(np.subtract(moving[-1].position, moving[0].position)) > 1e-5
+    assert moved_since(probe, time.time()) > 1e-5
     st = probe.latest("controller_state")
     assert st.joint_names == ["joint_s", "joint_u", "joint_b"]
     assert math.isfinite(st.objective_value) and st.loop_rate > 0

@@ -61,6 +61,11 @@ def tracked():
                                timeout=60)
             probe.sleep_robot(0.2)
             run, sent = publish_ramp(probe, Ramp(X0, X_END, SPEED), hold=HOLD)
+            # the "after the ramp" windows start where the controller's x_d in effect reached
+            # x_end (under load the last points reach it later than the probe published them)
+            probe.wait_for(lambda: (lambda st: st is not None and abs(st.tcp_target[0] - X_END)
+                                    <= 1e-9 and stamp_of(st) >= reached_after(probe) + HOLD)(
+                probe.latest("controller_state")), 60, "x_d = x_end held for HOLD s")
             probe.sleep_robot(0.05)
             states = [s for s in probe.snapshot("controller_state") if s.position_command]
             poses = probe.snapshot("tcp_pose")
@@ -69,6 +74,17 @@ def tracked():
         finally:
             probe.close()
     return run, sent, states, poses
+
+
+def reached_after(probe) -> float:
+    """Robot time [s] of the first controller_state whose x_d in effect is x_end (inf if none)."""
+    return t_reached([s for s in probe.snapshot("controller_state") if s.position_command])
+
+
+def t_reached(states) -> float:
+    """Robot time [s] at which the controller's x_d in effect (tcp_target) first equals x_end."""
+    return next((stamp_of(s) for s in states if s.tcp_target and
+                 abs(s.tcp_target[0] - X_END) <= 1e-9), float("inf"))
 
 
 def offline_ratio(period: float = 0.01, rate: float = 1000.0) -> float:
@@ -125,9 +141,12 @@ def test_tool_tracks_the_ramp(tracked):
     assert model_err.max() <= MODEL_BOUND, model_err.max()
     assert meas_err.max() <= MEASURED_BOUND, meas_err.max()
     # the tool really went the whole way and settled there
-    after = t >= run.t_end + HOLD - 0.1
+    t_end = t_reached(states)
+    after = t >= t_end + HOLD - 0.1
+    assert after.sum() > 5, after.sum()
     assert np.all(np.abs(x[after] - X_END) <= 1e-4), x[after]
-    late = tp >= run.t_end + HOLD - 0.1
+    late = tp >= t_end + HOLD - 0.1
+    assert late.sum() > 5, late.sum()
     assert np.all(np.abs(xp[late] - X_END) <= 2e-4), xp[late]
 
 
@@ -142,12 +161,14 @@ def test_objective_decreases_during_the_ramp_and_stops_with_it(tracked):
     assert all(b < a for a, b in zip(means, means[1:])), means
     # where the ramp ends (x = 0.300 m: 147 of P2's 1 mm steps) u has fallen as far as the
     # same ramp takes it offline (the controller's CommandIntegrator, no ROS)
-    end_u = float(u[(t >= run.t_end) & (t <= run.t_end + HOLD)].mean())
+    t_end = t_reached(states)           # the controller's x_d in effect reached x_end
+    print(f"x_d in effect reached x_end {t_end - run.t_end:+.3f} s after the last point was sent")
+    end_u = float(u[(t >= t_end) & (t <= t_end + HOLD)].mean())
     ratio = offline_ratio()
     print(f"u_end / u0 = {end_u / u0:.4f} (offline {ratio:.4f})")
     assert end_u < 0.75 * u0, (end_u, u0)
     assert abs(end_u / u0 - ratio) <= 0.02, (end_u / u0, ratio)
     # eq 22: once the ramp stops (dq_P = 0) the self-motion stops too: u stays put
-    held = u[t >= run.t_end + 0.05]
+    held = u[t >= t_end + 0.05]
     assert held.size > 10
     assert np.ptp(held) <= 1e-3 * u0, np.ptp(held)

@@ -101,8 +101,12 @@ def quiet_graph(log_dir: Path) -> ProcessGraph:
     rng = random.Random(time.time_ns() ^ os.getpid())
     for _ in range(20):
         domain = rng.randint(1, MAX_DOMAIN_ID)
-        if not _domain_busy(domain):
+        if _domain_busy(domain):
+            continue
+        try:       # the domain's lock file decides (a concurrent test may have just taken it)
             return ProcessGraph(domain_id=domain, log_dir=log_dir)
+        except RuntimeError:
+            continue
     raise RuntimeError("no quiet ROS_DOMAIN_ID found in 20 tries")
 
 

@@ -7,15 +7,25 @@ CASE#1 set-up (bag_recorder, nullspace_controller, stiffness_identifier, sim_bri
 /clock from the bridge), null-space motion on, K_xd changed every ``--period`` s of robot time,
 alternately through the ``desired_stiffness`` topic and the ``desired_stiffness`` parameter
 (diagonal values, N/m). At the end it prints: commands published vs bridge steps, lock-step
-time-outs, messages recorded vs published per topic, RSS growth per node (VmRSS from /proc, MB,
-from the end of a warm-up to the end), the K_xd changes requested / seen in effect, and the tool
-drift (measured tcp_pose, max |p - p0| [m]). Targets (issue 13): 0 lost, 0 time-outs, RSS
-growth < 20 MB per node. Exit code 0 when every target is met, 1 otherwise.
+time-outs, messages recorded vs published per topic (published: joint_states one per bridge
+step, joint_commands one per answered step, and the bridge's decimated streams
+ceil(n / decimation) with decimation = round(1 / (rate * time_step)) of its sensor_rate,
+pose_rate and clock_rate, n = joint_states published = max(steps, commands received)), what
+the identifier's subscriptions took and lost (from its stop line; lost = publication sequence
+gaps), RSS growth per node (VmRSS from /proc, MB, from the
+end of a warm-up to the end, and over the second half of the run: a leak grows in both, a
+buffer that fills up only in the first), the K_xd changes requested / seen in effect, and the
+tool drift (measured tcp_pose, max |p - p0| [m]). The progress line every 30 s wall shows each
+node's RSS. Targets (issue 13): 0 lost, 0 time-outs, RSS growth < 20 MB per node. Exit code 0
+when every target is met, 1 otherwise.
 """
 from __future__ import annotations
 
 import argparse
+import json
+import math
 import os
+import re
 import sys
 import tempfile
 import time
@@ -26,6 +36,39 @@ import numpy as np
 #: K_xd diagonals cycled through (N/m)
 STIFFNESSES = ([1e5, 1e5], [8e4, 1.2e5], [1.2e5, 8e4], [1.5e5, 1e5])
 RSS_LIMIT_MB = 20.0
+#: the identifier's stop line (stiffness_identification/ros/identifier_node.py)
+IDENTIFIER_STOP = re.compile(r"stiffness_identifier stopped: taken per topic (\{.*?\}); "
+                             r"lost per topic (\{.*?\})")
+
+
+def decimated_published(steps: int, params: dict) -> dict[str, int]:
+    """Messages the bridge published on its decimated streams in ``steps`` lock-step steps:
+    one every round(1 / (rate * time_step)) steps from the first, ceil(steps / decimation)."""
+    dt = float(params.get("time_step") or 1e-3)
+    out = {}
+    for topics, key in ((("/tcp_displacement",), "sensor_rate"),
+                        (("/tcp_pose", "/applied_wrench"), "pose_rate"),
+                        (("/clock",), "clock_rate")):
+        rate = params.get(key)
+        if not rate:
+            continue
+        n = max(1, round(1.0 / (float(rate) * dt)))
+        for topic in topics:
+            out[topic] = math.ceil(steps / n)
+    return out
+
+
+def identifier_counts(log: str) -> tuple[dict, dict]:
+    """(taken, lost) per topic from the identifier's stop line ({} if absent)."""
+    m = None
+    for m in IDENTIFIER_STOP.finditer(log or ""):
+        pass
+    return (json.loads(m[1]), json.loads(m[2])) if m else ({}, {})
+
+
+def rss_mb(snapshot: dict) -> str:
+    return ", ".join(f"{n} {u.rss_bytes / 2**20:.1f}" for n, u in snapshot.items()
+                     if u is not None)
 
 
 def parse(argv=None):
@@ -63,13 +106,16 @@ def main(argv=None) -> int:
     requested = seen = 0
     drift = 0.0
     p0 = None
-    rss0 = cpu = None
+    rss0 = cpu = rss_half = None
+    bridge_params = {}
     expected = STIFFNESSES[0]
     with ProcessGraph(log_dir=out / "logs") as graph:
         node = start_graph(graph, opt)
         try:
             node.publisher("desired_stiffness", StiffnessMatrix)
             node.wait_for_graph(subscriptions=["desired_stiffness"], timeout=60.0)
+            bridge_params = node.get_parameters("sim_bridge", "time_step", "sensor_rate",
+                                                "pose_rate", "clock_rate")
             usage_start = usage(graph)
             node.enable(True)
             t_start = node.now()
@@ -87,6 +133,8 @@ def main(argv=None) -> int:
                     drift = max(drift, float(np.linalg.norm(p - p0)))
                 if not warm and t - t_start >= args.warmup:
                     warm, rss0 = True, usage(graph)
+                if rss_half is None and t - t_start >= total / 2:
+                    rss_half = usage(graph)
                 if t >= next_change:
                     values = STIFFNESSES[k % len(STIFFNESSES)]
                     if k % 2 == 0:
@@ -111,7 +159,7 @@ def main(argv=None) -> int:
                     print(f"[{t - t_start:7.1f} s robot, {time.monotonic() - wall0:6.0f} s wall] "
                           f"steps {c.get('steps')}, lock-step time-outs "
                           f"{c.get('lockstep_timeouts')}, K_xd changes {requested} "
-                          f"(in effect: {seen})", flush=True)
+                          f"(in effect: {seen}); RSS MB: {rss_mb(usage(graph))}", flush=True)
                 time.sleep(0.1)
             robot = node.now() - t_start
             rss1 = usage(graph)
@@ -125,6 +173,17 @@ def main(argv=None) -> int:
     bridge = accounting.bridge_figures(logs.get("sim_bridge", ""), status)
     written, received = accounting.recorder_counts(logs.get("bag_recorder", ""))
     msgs = accounting.messages(bridge, written, received)
+    if bridge.get("steps") is not None:       # the bridge's decimated streams (docstring)
+        # joint_states published: "stopped at t" / dt can be one short of them (the stop may
+        # land after a publish at t); in lock-step each command received answered one
+        published = max(bridge["steps"], bridge.get("commands_received") or 0)
+        for topic, pub in decimated_published(published, bridge_params).items():
+            v = msgs["per_topic"].get(topic)
+            if v is not None and v["recorded"] is not None:
+                v["published"], v["lost"] = pub, max(0, pub - v["recorded"])
+        lost = [v["lost"] for v in msgs["per_topic"].values() if v["lost"] is not None]
+        msgs["lost_total"] = sum(lost) if lost else None
+    id_taken, id_lost = identifier_counts(logs.get("stiffness_identifier", ""))
     print(f"\nsoak: {robot:.1f} s robot time in {wall:.1f} s wall "
           f"(x{robot / wall:.2f}); exit codes {codes}")
     print(f"commands published {msgs['commands_published']} (recorded joint_commands) vs "
@@ -138,21 +197,27 @@ def main(argv=None) -> int:
         print(f"  {topic:22s} {v['recorded']} / {v['received']} / "
               f"{'-' if v['published'] is None else v['published']}"
               + ("" if v["lost"] is None else f"  lost {v['lost']}"))
+    print("identifier subscriptions (taken / lost): " + (", ".join(
+        f"{t} {id_taken[t]} / {id_lost.get(t)}" for t in id_taken) or "no stop line in its log"))
     growth = {}
-    print(f"RSS per node (MB): after {args.warmup:g} s warm-up -> end (growth)")
+    print(f"RSS per node (MB): after {args.warmup:g} s warm-up -> half-way ({total / 120:g} min) "
+          f"-> end (growth; growth over the second half)")
     for name in rss1:
-        a, b = (rss0 or {}).get(name), rss1.get(name)
+        a, h, b = (rss0 or {}).get(name), (rss_half or {}).get(name), rss1.get(name)
         if a is None or b is None:
             continue
         growth[name] = (b.rss_bytes - a.rss_bytes) / 2**20
-        print(f"  {name:22s} {a.rss_bytes / 2**20:7.1f} -> {b.rss_bytes / 2**20:7.1f} "
-              f"({growth[name]:+.1f})")
+        half = "-" if h is None else f"{h.rss_bytes / 2**20:.1f}"
+        second = "" if h is None else f"; {(b.rss_bytes - h.rss_bytes) / 2**20:+.1f}"
+        print(f"  {name:22s} {a.rss_bytes / 2**20:7.1f} -> {half:>7s} -> "
+              f"{b.rss_bytes / 2**20:7.1f} ({growth[name]:+.1f}{second})")
     print("CPU per node over the soak (% of one core): " + ", ".join(
         f"{n} {100 * v:.0f}" for n, v in (cpu or {}).items()))
     print(f"K_xd changes: {requested} requested (topic and parameter alternately); the "
           f"controller's target (controller_state.stiffness_target) followed up to change {seen}")
     print(f"tool drift (measured tcp_pose, max |p - p0|): {drift * 1e3:.4f} mm")
     ok = (bridge["lockstep_timeouts"] == 0 and (msgs["lost_total"] or 0) == 0
+          and bool(id_taken) and sum(id_lost.values()) == 0
           and all(g < RSS_LIMIT_MB for g in growth.values()) and seen == requested)
     print(f"targets (0 lost, 0 time-outs, RSS growth < {RSS_LIMIT_MB:g} MB, every K_xd change in "
           f"effect): {'met' if ok else 'NOT met'}")

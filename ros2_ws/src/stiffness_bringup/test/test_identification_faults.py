@@ -4,6 +4,10 @@
   (robot_sim_bridge/README.md: external_wrench is one-shot, "constant until the next message",
   so the last force is held -- or, if the bridge has a ``wrench_timeout``, zero after it), and a
   restarted identifier runs ``identify`` again, which first applies zero force;
+- starved (SIGSTOP) through a plateau's averaging window for longer than its subscription queue
+  holds (1000 samples = 1 s of robot time at 1 kHz): the window's samples are lost, as on a
+  heavily loaded machine ("0 tcp_displacement samples in the 0.3 s window"); the identifier
+  counts the loss, keeps the force on, measures the next window and identifies;
 - generated bad identify requests (hypothesis: negative/NaN/huge times, zero, NaN, absurd forces,
   forces off the task axes): each refused at once with its reason (response, refused estimate
   on stiffness_estimate, log), the node stays up and then still identifies (last good state).
@@ -20,6 +24,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from stiffness_bringup.process_graph import executable, ros_args
+from stiffness_bringup.testing.graph_client import stamp_of
 from stiffness_bringup.testing.identification_graph import CONFIG, bridge_and_identifier, client_node
 
 pytestmark = pytest.mark.ros
@@ -77,7 +82,11 @@ def test_killed_mid_procedure_wrench_per_contract_and_restart_identifies(tmp_pat
                             timeout=30.0, settle=0.5)
         res = node.call(Identify, "identify", request(settle=0.3, average=0.3))
         assert res.success and res.estimate.valid, res.message
-        node.sleep_robot(0.1)
+        # the identifier saw zero force applied before it answered (stamped before the estimate):
+        # wait until this client has an applied_wrench that recent, not for a time
+        t_est = stamp_of(res.estimate)
+        node.wait_for(lambda: stamp_of(node.latest("applied_wrench")) >= t_est, timeout=60.0,
+                      what=f"an applied_wrench stamped after the estimate ({t_est:.3f} s)")
         force = node.latest("applied_wrench").wrench.force
         assert math.hypot(force.x, force.y) == 0.0       # released at the end
         del applied
@@ -140,3 +149,42 @@ def test_after_bad_requests_the_node_is_up_logged_each_and_still_identifies(runn
     assert res.success and res.estimate.valid, res.message
     k = np.array(res.estimate.stiffness.data)
     assert k.size == 4 and np.all(np.isfinite(k))
+
+
+def test_a_starved_identifier_measures_the_lost_window_again_and_identifies(running):
+    """The bridge runs on (real_time_factor 0) while the identifier is stopped from before its
+    first plateau's window [a, b] (logged by the identifier once the force is on and it has
+    computed the window, settle = 1 s of robot time before a) until the bridge is 1.5 s past b:
+    every sample of [a, b] has been pushed out of the identifier's 1000-deep queue."""
+    from stiffness_msgs.srv import Identify
+    graph, node = running
+    proc = graph.nodes["stiffness_identifier"]
+    start = len(proc.log())
+    cli = node.node.create_client(Identify, "identify")
+    assert cli.wait_for_service(timeout_sec=30.0)
+    future = cli.call_async(request([(74.0, 0.0), (0.0, 74.0)], settle=1.0, average=0.3,
+                                    negatives=False, zero=False))
+    pattern = re.compile(r"F = \[74\.0, 0\.0\] N on at [0-9.]+ s: averaging "
+                         r"\[([0-9.]+), ([0-9.]+)\] s")
+    window = node.wait_for(lambda: pattern.search(proc.log()[start:]), timeout=120.0,
+                           what="the identifier's first plateau window in its log")
+    proc.send_signal(signal.SIGSTOP)
+    t_stop = node.now()           # the newest /clock here: a lower bound of the bridge's time
+    try:
+        a, b = float(window[1]), float(window[2])
+        node.wait_sim(b + 1.5, timeout=120.0)      # robot time: the bridge's /clock
+    finally:
+        proc.send_signal(signal.SIGCONT)
+    node.wait_for(future.done, timeout=180.0, what="the identify answer")
+    res = future.result()
+    assert res.success and res.estimate.valid, res.message
+    log = proc.log()[start:]
+    again = re.search(r"F = \[74\.0, 0\.0\] N: (\d+) tcp_displacement samples in \[([0-9.]+), "
+                      r"([0-9.]+)\] s, (\d+) needed \((\d+) lost so far.*the force stays on", log)
+    assert again, log[-2000:]
+    taken, needed, lost = int(again[1]), int(again[4]), int(again[5])
+    print(f"\nidentifier stopped at {t_stop:.3f} s (/clock here) for its window [{a:.3f}, "
+          f"{b:.3f}] s until {b + 1.5:.3f} s: {taken} of {needed} needed samples left in the "
+          f"window, {lost} lost (sequence gaps); measured again -> {res.message}")
+    assert float(again[2]) == a and taken < needed and lost > 0
+    assert proc.alive

@@ -50,7 +50,9 @@ def test_column_run_case1_exc1_within_0_01_mm_rms_of_compliance_model(tmp_path):
         stop = trigger(c, "column/stop")
         assert stop.success, stop.message
         print(f"\n[column] {stop.message}")
-        c.wait_sim(c.now() + 0.2)
+        # published before the answer, but on another channel: wait for it, not for a time
+        c.wait_for(lambda: any(e.method == "wavelet_column" for e in estimates), timeout=30.0,
+                   what="the wavelet_column estimate on stiffness_estimate")
         est = [e for e in estimates if e.method == "wavelet_column"][-1]
         saved = np.load(next(Path(tmp_path).glob("column_*.npz")))
     assert est.valid, est.reason

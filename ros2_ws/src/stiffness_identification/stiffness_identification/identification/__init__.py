@@ -8,7 +8,7 @@
 - ``excitation``         force plans (N, task axes): static plan, rotating and alternating forces
 - ``procedures``         the static / column procedures against a small ``rig`` interface
 - ``model_predictor``    both tool-stiffness models (compliance and paper eq. 8) at a configuration
-- ``sample_buffer``      thread-safe bounded series of time-stamped samples (numpy ring, batch appends)
+- ``sample_buffer``      thread-safe series of time-stamped samples bounded in robot time and count (numpy chunks)
 - ``request_check``      validation of an identify request (times, forces) before anything is applied
 - ``results``            saving (.npz) and summarising run results
 - ``joint_stiffness_fit``  weighted least squares of diag(K_q⁻¹) from C_x = J C_q Jᵀ at several configurations

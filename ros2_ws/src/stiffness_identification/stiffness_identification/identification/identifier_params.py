@@ -55,6 +55,9 @@ def cross_check(v) -> str:
     col = list(v.column_force)
     if len(col) != m or math.hypot(*col) == 0:
         return f"column_force needs {m} finite values, not all zero, got {col}"
+    if v.max_request_time > v.buffer_time:
+        return (f"max_request_time ({v.max_request_time:g} s) exceeds buffer_time "
+                f"({v.buffer_time:g} s): an averaging window that long could not be read back")
     if v.online_excitation == "rotating" and m != 2:
         return "the online excitation rotates in a plane: it needs exactly 2 task axes"
     return ""
@@ -84,6 +87,10 @@ SCHEMA = Schema("stiffness_identifier", [
     Param("wrench_frame", "base_link", "frame_id of the external_wrench commands"),
     Param("wrench_rate", 200.0, "external_wrench publishing rate during excitations", unit="Hz",
           low=1.0, high=1e4),
+    Param("buffer_time", 120.0, "robot time kept of each input stream (tcp_displacement, "
+          "applied_wrench, joint_states, controller_state); memory ~ 80 kB per s at 1 kHz, flat "
+          "once full; a column or online run longer than this analyses its last buffer_time s "
+          "(said in its result)", unit="s", low=5.0, high=3600.0, read_only=True),
     Param("zero_sensor_first", True,
           "call the bridge's zero_sensor at zero force before a static plan or a column run"),
     # static identification

@@ -1,6 +1,7 @@
 """One online identification run (no rclpy): feeds the RLS with the displacement samples paired
 with the force the bridge reported applying at that instant (zero-order hold on applied_wrench,
-so the pairing has no publication lag), and keeps the history for the report.
+so the pairing has no publication lag), and keeps the history for the report (the newest
+``history_len`` estimates: bounded memory however long the run).
 
 Samples within ``step_hold`` s after a force jump above ``max_step`` N are skipped (counted in
 ``skipped``). A rotating excitation (reversing its sense every turn) is fitted with the rate term
@@ -12,6 +13,8 @@ passed since the start (every direction excited, the initial prior forgotten), a
 covariance is well conditioned (``max_condition``).
 """
 from __future__ import annotations
+
+from collections import deque
 
 import numpy as np
 
@@ -48,7 +51,7 @@ class OnlineRun:
     def __init__(self, m: int, t0: float, time_constant: float, sample_period: float,
                  period: float, force_scale: float, max_condition: float = 1e4,
                  rotating: bool = True, max_step: float = 10.0, step_hold: float = 0.05,
-                 rate_window: float = 0.02):
+                 rate_window: float = 0.02, history_len: int | None = None):
         self.rls = RecursiveCompliance(m=m, forgetting=forgetting_factor(time_constant, sample_period),
                                        force_scale=max(force_scale, 1e-9), rate_term=rotating)
         self.rate_window = rate_window
@@ -61,7 +64,8 @@ class OnlineRun:
         self.max_condition = max_condition
         self.last_t = t0
         self.noise2 = 0.0
-        self.history: list[tuple[float, np.ndarray, dict]] = []   # (t, K or None, models)
+        # (t, K or None, models), the newest history_len (None: all)
+        self.history: deque[tuple[float, np.ndarray, dict]] = deque(maxlen=history_len)
 
     def feed(self, t, dx, t_force, forces) -> int:
         """Update with displacement samples (t (k,), dx (k, m)) newer than the last one fed."""

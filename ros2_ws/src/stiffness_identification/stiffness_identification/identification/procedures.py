@@ -13,18 +13,35 @@ the task axes:
 - ``displacement(t0, t1) -> (t (k,), dx (k, m))``; ``configuration(t0, t1) -> (t, q (k, n))`` of
   the model joints and ``positions_at(q_row) -> {name: angle}`` for the model predictor;
 - ``input_problem() -> str``: why the inputs are not usable now (missing / stale topics), or '';
-  ``wait_data(t) -> str``: wait until the buffers hold samples up to time t, or say why not.
+  ``wait_data(t) -> str``: wait until the buffers hold samples up to time t, or say why not;
+- ``sample_period() -> float | None``: tcp_displacement's sample period (s), None if unknown;
+  ``lost() -> int``: displacement samples the rig lost so far; ``log(text, warning)``: a note
+  (each plateau's window is logged, a window measured again is a warning).
+
+Windows are in robot time (the bridge's stamps), never in wall time: a plateau's samples are
+those stamped in [t_on + settle, t_on + settle + average]. A loaded node may still lose samples
+(its subscription queue overflows while it is starved): a window that holds fewer than
+``MIN_COVERAGE`` of the samples its length implies is not averaged; the force stays on and the
+next ``average`` s are measured instead, up to ``MAX_WINDOWS`` windows per force, each noted.
 
 Failures inside a procedure raise :class:`ProcedureError` with the reason; the node turns it into
 a refused estimate.
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .column import ColumnResult, compare, model_displacements
 from .static_fit import FitLimits, Plateau, StaticFit, fit_static
 from .wavelet_filter import resample_uniform, wavelet_lowpass
+
+
+#: least fraction of its samples (window length / sample period) a plateau window must hold
+MIN_COVERAGE = 0.5
+#: windows measured per force before a plateau that keeps losing its samples is refused
+MAX_WINDOWS = 10
 
 
 class ProcedureError(RuntimeError):
@@ -66,23 +83,50 @@ def measure_plateaus(rig, forces, settle: float, average: float, sensor_limit: f
     s of robot time however much the rig's clock lags the bridge."""
     plateaus = []
     for f in np.atleast_2d(forces):
-        t0 = hold_until(rig, rig.apply(f), settle)
+        t_on = rig.apply(f)
+        rig.log(f"F = {np.round(f, 3).tolist()} N on at {t_on:.3f} s: averaging "
+                f"[{t_on + settle:.3f}, {t_on + settle + average:.3f}] s", warning=False)
+        t0 = hold_until(rig, t_on, settle)
+        plateaus.append(Plateau.from_samples(f, _window(rig, f, t0, average),
+                                             sensor_limit=sensor_limit, resolution=resolution))
+    return plateaus
+
+
+def samples_needed(average: float, period: float | None) -> int:
+    """Samples a window of ``average`` s must hold: MIN_COVERAGE of average / period, >= 2."""
+    if period is None or not period > 0:
+        return 2
+    return max(2, math.ceil(MIN_COVERAGE * average / period - 1e-9))
+
+
+def _window(rig, f, t0: float, average: float) -> np.ndarray:
+    """The displacement samples of one plateau window of ``average`` s from robot time t0 (the
+    force f already on and settled); the next window while one lost its samples (module)."""
+    for k in range(MAX_WINDOWS):
         t1 = hold_until(rig, t0, average)
         problem = rig.wait_data(t1)
         if problem:
             raise ProcedureError(problem)
         _, dx = rig.displacement(t0, t1)
-        if len(dx) < 2:
-            raise ProcedureError(f"stale input: {len(dx)} tcp_displacement samples in the "
-                                 f"{average:.3g} s window of F = {np.round(f, 3).tolist()} N")
-        plateaus.append(Plateau.from_samples(f, dx, sensor_limit=sensor_limit, resolution=resolution))
-    return plateaus
+        need = samples_needed(average, rig.sample_period())
+        if len(dx) >= need:
+            return dx
+        if k + 1 < MAX_WINDOWS:
+            rig.log(f"F = {np.round(f, 3).tolist()} N: {len(dx)} tcp_displacement samples in "
+                    f"[{t0:.3f}, {t1:.3f}] s, {need} needed ({rig.lost()} lost so far: the node "
+                    f"was starved); the force stays on, measuring [{t1:.3f}, {t1 + average:.3f}] s",
+                    warning=True)
+        t0 = t1
+    raise ProcedureError(f"stale input: {len(dx)} tcp_displacement samples in the "
+                         f"{average:.3g} s window of F = {np.round(f, 3).tolist()} N "
+                         f"({need} needed; {MAX_WINDOWS} windows in a row, {rig.lost()} lost)")
 
 
 def run_static(rig, forces, settle: float, average: float, sensor_limit: float, resolution: float,
                fit_offset: bool, zero_sensor: bool, limits: FitLimits) -> tuple[StaticFit, dict]:
     """The static identification; returns the fit and the joint positions (unloaded, at the end)."""
     _check(rig)
+    t_start = rig.now()
     try:
         zero_reference(rig, settle, zero_sensor)
         plateaus = measure_plateaus(rig, forces, settle, average, sensor_limit, resolution)
@@ -91,7 +135,9 @@ def run_static(rig, forces, settle: float, average: float, sensor_limit: float, 
         rig.release()
     t = rig.now()
     rig.wait_data(t)
-    _, q = rig.configuration(t - 1.0, t)
+    _, q = rig.configuration(max(t_start, t - 1.0), t)
+    if len(q) == 0:          # the last second lost (a starved node): the newest of the procedure
+        _, q = rig.configuration(t_start, t)
     if len(q) == 0:
         raise ProcedureError("stale input: no joint_states for the model predictions")
     return fit_static(plateaus, resolution=resolution, fit_offset=fit_offset, limits=limits), \

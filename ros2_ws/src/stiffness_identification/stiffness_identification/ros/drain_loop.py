@@ -11,6 +11,14 @@ handler, then runs the ``on_wake`` hooks. Wakes are at most one per ``period`` s
     queue depth needed >= topic rate * (period + longest handler time)   (messages)
 
 so a subscriber that must lose nothing uses KEEP_LAST with a depth of a few hundred at 1 kHz.
+Samples lost anyway (the queue overflowed while the process was starved) are counted per topic
+from the publication sequence numbers (consecutive per writer):
+
+    lost = (seq_max − seq_first + 1) − received     over each writer's span,
+
+so a sample that arrives late (a reliable repair after newer ones) is not counted lost. A
+sequence number below the span's first one (a new writer, e.g. a restarted bridge) starts a new
+span. Exact with one publisher per topic (the bridge's streams); meaningless with several.
 Handlers run on the loop thread: they must be short (append to buffers, enqueue); heavy work
 belongs elsewhere. Subscriptions may be added while the loop runs (the wait set is rebuilt).
 """
@@ -45,6 +53,27 @@ class _Drained:
     raw: bool
     handler: Callable[[list], None]
     taken: int = 0
+    lost_before: int = 0           # lost in the spans of earlier writers
+    first_seq: int | None = None   # the current writer's span (see the module docstring)
+    max_seq: int = 0
+    in_span: int = 0               # samples received in the span
+
+    @property
+    def lost(self) -> int:
+        span = 0 if self.first_seq is None else self.max_seq - self.first_seq + 1 - self.in_span
+        return self.lost_before + max(0, span)
+
+    def count_seq(self, seq: int) -> int:
+        """Count one received sequence number; returns the gap it jumps (0: none)."""
+        if self.first_seq is None or seq < self.first_seq:
+            self.lost_before = self.lost
+            self.first_seq, self.max_seq, self.in_span = seq, seq, 0
+        self.in_span += 1
+        gap = 0
+        if seq > self.max_seq:
+            gap = seq - self.max_seq - 1
+            self.max_seq = seq
+        return gap
 
 
 class DrainLoop(threading.Thread):
@@ -52,13 +81,17 @@ class DrainLoop(threading.Thread):
 
     def __init__(self, context, period: float = 0.005, max_batch: int = 2000,
                  idle_timeout: float = 0.1, name: str = "drain_loop",
-                 on_error: Callable[[str, Exception], None] | None = None):
+                 on_error: Callable[[str, Exception], None] | None = None,
+                 on_loss: Callable[[str, int, int, int], None] | None = None):
+        """``on_loss(topic, n, seq, taken)``: n messages lost just before sequence number seq,
+        after ``taken`` messages of the topic (called on the loop thread, once per batch)."""
         super().__init__(name=name, daemon=True)
         self.context = context
         self.period = float(period)
         self.max_batch = int(max_batch)
         self.idle_timeout_ns = int(idle_timeout * 1e9)
         self.on_error = on_error
+        self.on_loss = on_loss
         self.hooks: list[Callable[[], None]] = []
         self.wakes = 0
         self._entries: dict[str, _Drained] = {}
@@ -83,6 +116,11 @@ class DrainLoop(threading.Thread):
         with self._lock:
             return {t: e.taken for t, e in self._entries.items()}
 
+    def lost(self) -> dict[str, int]:
+        """Messages lost per topic so far (gaps in the publication sequence numbers)."""
+        with self._lock:
+            return {t: e.lost for t, e in self._entries.items()}
+
     def subscriptions(self) -> list:
         with self._lock:
             return [e.sub for e in self._entries.values()]
@@ -104,12 +142,20 @@ class DrainLoop(threading.Thread):
     def _drain(self, topic: str, entry: _Drained) -> int:
         batch = []
         take = entry.sub.handle.take_message
+        count, gaps, gap_seq = entry.count_seq, 0, 0
         with entry.sub.handle:
             for _ in range(self.max_batch):
                 item = take(entry.msg_type, entry.raw)
                 if item is None:
                     break
                 batch.append(item)
+                seq = item[1].get("publication_sequence_number")
+                if seq:
+                    gap = count(seq)
+                    if gap:
+                        gaps, gap_seq = gaps + gap, gap_seq or seq
+        if gaps and self.on_loss:
+            self.on_loss(topic, gaps, gap_seq, entry.taken)
         if batch:
             entry.taken += len(batch)
             try:

@@ -18,6 +18,7 @@ most samples at sim speed; a coroutine service starves the other callbacks while
 """
 from __future__ import annotations
 
+import json
 import threading
 
 import numpy as np
@@ -39,6 +40,7 @@ from ..identification.request_check import check_identify
 from ..identification.results import save_column, summary_column
 from ..identification.static_fit import FitLimits, StaticFit
 from .estimate_msg import column_estimate, static_estimate
+from .memory_trace import start_from_env as start_memory_trace
 from .online_service import OnlineService
 from .ros_rig import BridgeRig
 
@@ -52,7 +54,8 @@ class StiffnessIdentifier(Node):
         self.predictor = ModelPredictor(self.p.active_joints, self.p.joint_stiffness,
                                         self.axes, self.p.urdf_path or None)
         self.rig = BridgeRig(self, self.axes, self.p.active_joints, self.p.wrench_frame,
-                             self.p.stale_timeout, self.p.wrench_rate, None)
+                             self.p.stale_timeout, self.p.wrench_rate, None,
+                             buffer_time=self.p.buffer_time)
         self.rig.use_commanded = self.p.model_configuration == "commanded"
         self.pub = self.create_publisher(StiffnessEstimate, "stiffness_estimate", 10)
         self.busy = threading.Lock()
@@ -201,17 +204,23 @@ class StiffnessIdentifier(Node):
         t0, t1 = self._column_t0, self.rig.now()
         self._column_t0 = None
         self.rig.release()
+        # the buffers keep buffer_time s (bounded memory): a longer run is analysed over its end
+        kept = min(t1 - t0, self.p.buffer_time - 1.0)
+        notes = [] if kept >= t1 - t0 else [
+            f"run of {t1 - t0:.1f} s longer than buffer_time: its last {kept:.1f} s analysed"]
         try:
             result = analyse_column(self.rig, self.predictor, np.asarray(self.p.column_force),
-                                    t0, t1, self.p.column_sample_rate, self.p.wavelet,
+                                    t1 - kept, t1, self.p.column_sample_rate, self.p.wavelet,
                                     self.p.wavelet_level, self.p.wavelet_mode)
-            reason = "" if result.level_used == self.p.wavelet_level else (
-                f"series of {result.t.size} samples: wavelet level {result.level_used} used "
-                f"instead of {self.p.wavelet_level}")
+            if result.level_used != self.p.wavelet_level:
+                notes.append(f"series of {result.t.size} samples: wavelet level "
+                             f"{result.level_used} used instead of {self.p.wavelet_level}")
+            reason = "; ".join(notes)
             est = column_estimate(result, self.axes, self.header(), self.models_now(), reason)
             if self.p.result_dir:
-                save_column(self.p.result_dir, result, t0)
-            res.success, res.message = True, summary_column(result)
+                save_column(self.p.result_dir, result, t1 - kept)
+            res.success = True
+            res.message = summary_column(result) + (f" ({reason})" if reason else "")
         except (ProcedureError, ValueError) as exc:
             est = column_estimate(None, self.axes, self.header(), self.models_now(), str(exc))
             res.success, res.message = False, f"refused: {exc}"
@@ -235,6 +244,7 @@ def main(args=None) -> None:
         threading.Thread(target=srv_exec.spin, name="services", daemon=True).start()
         executor = SingleThreadedExecutor()
         executor.add_node(node)
+        start_memory_trace(node.get_logger().info)   # STIFFNESS_TRACEMALLOC=<s>: debug only
         node.get_logger().info(f"stiffness_identifier ready: axes {node.axes}, "
                                f"active joints {list(node.p.active_joints)}")
         executor.spin()
@@ -247,6 +257,10 @@ def main(args=None) -> None:
             srv_node.destroy_node()
         if node is not None:
             node.rig.close()
+            # what the drain loop took and lost per topic (scripts/soak.py reads this line)
+            taken, lost = json.dumps(node.rig.loop.counts()), json.dumps(node.rig.loop.lost())
+            node.get_logger().info(f"stiffness_identifier stopped: taken per topic {taken}; "
+                                   f"lost per topic {lost}")
             node.destroy_node()
         if rclpy.ok():
             rclpy.shutdown()

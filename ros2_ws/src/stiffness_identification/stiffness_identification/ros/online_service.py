@@ -34,10 +34,10 @@ class OnlineService:
         return lambda t: alternating_force(t - t0, mag, freq, ramp)
 
     def _sample_period(self) -> float:
-        t, _ = self.node.rig.disp.tail(200)
-        if t.size < 20:
+        dt = self.node.rig.sample_period()
+        if dt is None:
             raise ProcedureError("stale input: too few tcp_displacement samples to know their rate")
-        return float(np.median(np.diff(t)))
+        return dt
 
     def _on_start(self, _req, res):
         node, rig, p = self.node, self.node.rig, self.node.p
@@ -53,7 +53,8 @@ class OnlineService:
             t0 = rig.now()
             self.run = OnlineRun(len(node.axes), t0, p.online_time_constant, dt,
                                  1.0 / p.online_frequency, max(p.online_force, 1e-9),
-                                 rotating=p.online_excitation == "rotating")
+                                 rotating=p.online_excitation == "rotating",
+                                 history_len=int(p.buffer_time * p.online_publish_rate) + 1)
             rig.set_excitation(self._pattern(t0))
         except (ProcedureError, ValueError) as exc:
             rig.release()

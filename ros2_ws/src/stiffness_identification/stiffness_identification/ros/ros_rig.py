@@ -4,14 +4,21 @@ Reads ``tcp_displacement``, ``applied_wrench``, ``joint_states`` (1 kHz) and ``c
 into time-stamped buffers (header stamps, ROS time). None of them goes through the executor: a
 :class:`~.drain_loop.DrainLoop` thread takes every queued message of each topic at most every
 ``DRAIN_PERIOD`` s (5 ms) as raw CDR bytes, decodes the few fields it needs (stamp, vector,
-positions: bags.cdr_fields, no deserialisation) and appends the batch to its buffer in one call; all analysis reads the buffers later (procedures, the online
-tick). Subscriptions are RELIABLE KEEP_LAST ``STREAM_DEPTH`` (1000 = 1 s at 1 kHz, far beyond a
-drain interval): nothing is lost while the node keeps up on average.
+positions: bags.cdr_fields, no deserialisation) and appends the batch to its buffer in one
+call; all analysis reads the buffers later (procedures, the online tick). Subscriptions are
+RELIABLE KEEP_LAST ``STREAM_DEPTH`` (1000 = 1 s at 1 kHz, far beyond a drain interval):
+nothing is lost while the node keeps up on average; what a starved process
+loses anyway is counted (``lost()``, from the publication sequence numbers) and the procedures
+measure a plateau again rather than average a window that lost its samples.
+Each buffer keeps ``buffer_time`` s of robot time (and at most ``MAX_STREAM_RATE`` samples per
+s of it), so the node's memory is flat once they are full (sample_buffer).
 Publishes ``external_wrench`` (frame ``wrench_frame``) at ``wrench_rate`` (ROS time) while a
 procedure owns the excitation -- the timer is cancelled while no excitation is set, so an idle
 node has no 1 kHz or 200 Hz executor work -- and calls the bridge's ``zero_sensor``. Waits are
-on the node's ROS clock (sim time under use_sim_time), guarded by a wall-clock watchdog so a
-stopped bridge gives a reason instead of a hang.
+on the node's ROS clock (sim time under use_sim_time) or on conditions over the buffers
+(stamps), guarded by wall-clock watchdogs that count only the time this process was awake
+(awake_timer), so a stopped bridge gives a reason instead of a hang and a starved or paused
+identifier does not blame the bridge for the time it could not look.
 """
 from __future__ import annotations
 
@@ -31,6 +38,7 @@ from stiffness_msgs.msg import ControllerState
 from ..bags.cdr_fields import JointPositions, stamped_vectors
 from ..identification.procedures import ProcedureError
 from ..identification.sample_buffer import StampedSeries
+from .awake_timer import AwakeTimer
 from .drain_loop import DrainLoop
 
 AXIS_INDEX = {"x": 0, "y": 1, "z": 2}
@@ -40,6 +48,8 @@ STREAM_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=STREAM_DEPTH,
                         reliability=ReliabilityPolicy.RELIABLE)
 #: Shortest interval between two wakes of the drain loop (s).
 DRAIN_PERIOD = 0.005
+#: Samples per s of buffer_time kept at most per stream (a cap for a stream faster than 1 kHz).
+MAX_STREAM_RATE = 4000.0
 
 
 def _t(header) -> float:
@@ -49,7 +59,7 @@ def _t(header) -> float:
 class BridgeRig:
     def __init__(self, node, axes, active_joints, wrench_frame: str, stale_timeout: float,
                  wrench_rate: float, callback_group, clock_timeout: float = 10.0,
-                 wall_grace: float = 3.0):
+                 wall_grace: float = 3.0, buffer_time: float = 120.0):
         self.node = node
         self.idx = [AXIS_INDEX[a] for a in axes]
         self.m = len(axes)
@@ -61,10 +71,11 @@ class BridgeRig:
         self.use_commanded = False
         # a sim-time stamp on a wall-clock node (or the reverse) is said once per topic, with the fix
         self.clock_check = ClockCheck(node.get_name(), node.get_logger().warning)
-        self.disp = StampedSeries(400_000)
-        self.applied = StampedSeries(400_000)
-        self.joints = StampedSeries(400_000)
-        self.commanded = StampedSeries(400_000)
+        cap = int(MAX_STREAM_RATE * buffer_time)
+        self.disp = StampedSeries(cap, horizon=buffer_time)
+        self.applied = StampedSeries(cap, horizon=buffer_time)
+        self.joints = StampedSeries(cap, horizon=buffer_time)
+        self.commanded = StampedSeries(cap, horizon=buffer_time)
         self.others: dict[str, float] = {}
         self._js_map: tuple[tuple[str, ...], list[int]] | None = None
         self._target: np.ndarray | Callable[[float], np.ndarray] | None = None
@@ -72,7 +83,7 @@ class BridgeRig:
         self.pub = node.create_publisher(WrenchStamped, "external_wrench", 10)
         self.zero_client = node.create_client(Trigger, "zero_sensor", callback_group=callback_group)
         self.loop = DrainLoop(node.context, DRAIN_PERIOD, name="rig_drain",
-                              on_error=self._on_loop_error)
+                              on_error=self._on_loop_error, on_loss=self._on_loss)
         self._js_parser = JointPositions()
         self.loop.add(node, Vector3Stamped, "tcp_displacement", STREAM_QOS, self._on_disp, raw=True)
         self.loop.add(node, WrenchStamped, "applied_wrench", STREAM_QOS, self._on_applied, raw=True)
@@ -86,6 +97,33 @@ class BridgeRig:
     def close(self) -> None:
         """Stop the drain loop (before the node is destroyed)."""
         self.loop.stop()
+
+    def log(self, text: str, warning: bool = True) -> None:
+        """A procedure's note: e.g. a plateau's window (info), one measured again after lost
+        samples (warning)."""
+        # one call site per severity: rclpy refuses a severity change at the same call site
+        if warning:
+            self.node.get_logger().warning(text)
+        else:
+            self.node.get_logger().info(text)
+
+    def lost(self, topic: str = "tcp_displacement") -> int:
+        """Messages of ``topic`` this node lost so far (its queue overflowed while starved)."""
+        return self.loop.lost().get(topic, 0)
+
+    def sample_period(self) -> float | None:
+        """tcp_displacement's sample period (s): median stamp step of the newest 200 samples
+        (robust to a few lost ones); None with fewer than 20."""
+        t, _ = self.disp.tail(200)
+        return float(np.median(np.diff(t))) if t.size >= 20 else None
+
+    def _on_loss(self, topic: str, n: int, seq: int, taken: int) -> None:
+        # throttled: a later loss within 5 s shows in the next line's total (and the stop line)
+        self.node.get_logger().warning(
+            f"{topic}: {n} messages lost before publication sequence number {seq} (after "
+            f"{taken} taken, {self.lost(topic)} lost in total; this node's queue overflowed or "
+            "the publisher's history no longer held them for a repair)",
+            throttle_duration_sec=5.0)
 
     def _on_loop_error(self, topic: str, exc: Exception) -> None:
         self.node.get_logger().error(f"{topic}: {type(exc).__name__}: {exc}",
@@ -160,13 +198,14 @@ class BridgeRig:
     def sleep(self, duration: float) -> None:
         """Wait ``duration`` s of ROS time; ProcedureError if the clock stops moving."""
         end = self.now() + duration
-        last, progress = self.now(), time.monotonic()
+        last, stall = self.now(), AwakeTimer(self.clock_timeout)
         while self.now() < end:
             time.sleep(0.002)
             n = self.now()
             if n != last:
-                last, progress = n, time.monotonic()
-            elif time.monotonic() - progress > self.clock_timeout:
+                last = n
+                stall.reset()
+            elif stall.expired():
                 raise ProcedureError(f"ROS clock stalled for {self.clock_timeout:.0f} s wall time "
                                      "(is sim_bridge running and publishing /clock?)")
 
@@ -204,14 +243,15 @@ class BridgeRig:
         self._publish(pattern(self.now()))
 
     def apply(self, force, timeout: float = 10.0) -> float:
-        """Apply a constant force and wait until applied_wrench reports it; returns that stamp."""
+        """Apply a constant force and wait until applied_wrench reports it; returns that stamp.
+        ``timeout``: wall s of this process being awake (AwakeTimer) without that report."""
         force = np.asarray(force, dtype=float)
         self._set_target(force)
         t_sent = self.now()
         self._publish(force)
-        wall_end = time.monotonic() + timeout
+        waited = AwakeTimer(timeout)
         tol = 1e-6 * max(1.0, float(np.abs(force).max()))
-        while time.monotonic() < wall_end:
+        while not waited.expired():
             last = self.applied.latest()
             if last is not None and last[0] >= t_sent and np.abs(last[1] - force).max() <= tol:
                 return last[0]
@@ -229,8 +269,8 @@ class BridgeRig:
         if not self.zero_client.wait_for_service(timeout_sec=timeout):
             return False, "service zero_sensor not available"
         future = self.zero_client.call_async(Trigger.Request())
-        end = time.monotonic() + timeout
-        while not future.done() and time.monotonic() < end:
+        waited = AwakeTimer(timeout)
+        while not future.done() and not waited.expired():
             time.sleep(0.002)
         if not future.done():
             return False, "zero_sensor did not answer"
@@ -255,10 +295,14 @@ class BridgeRig:
                 ("applied_wrench", self.applied, 0.05))
 
     def wait_data(self, t: float, wall_grace: float | None = None) -> str:
-        """Wait (at most ``wall_grace`` wall s) until every input stream has samples up to ROS time
-        t: under load the subscriptions may lag the clock. Returns '' or why not (missing/stale)."""
+        """Wait until every input stream has samples up to ROS time t: under load the
+        subscriptions may lag the clock. A stream that lags is waited for as long as it makes
+        progress (its newest stamp advances at least once per ``wall_grace`` wall s), so a slow,
+        loaded graph only takes longer; one that stopped gives the reason after ``wall_grace``.
+        Returns '' or why not (missing/stale)."""
         grace = self.wall_grace if wall_grace is None else wall_grace
-        end = time.monotonic() + grace
+        seen: dict[str, float] = {}
+        stall = AwakeTimer(grace)
         while True:
             lagging = []
             for name, series, slack in self._streams():
@@ -267,14 +311,17 @@ class BridgeRig:
                     lagging.append((name, float("inf")))
                 elif last[0] < t - slack:
                     lagging.append((name, t - last[0]))
+                    if seen.get(name, last[0]) != last[0]:
+                        stall.reset()
+                    seen[name] = last[0]
             if not lagging:
                 return ""
-            if time.monotonic() > end:
+            if stall.expired():
                 name, behind = lagging[0]
                 if behind == float("inf"):
                     return f"missing input: no {name} received (is sim_bridge running?)"
-                return (f"stale input: {name} is {behind:.3g} s behind the clock after "
-                        f"{grace:g} s wall time")
+                return (f"stale input: {name} is {behind:.3g} s behind the clock and has not "
+                        f"advanced for {grace:g} s wall time")
             time.sleep(0.002)
 
     def input_problem(self) -> str:

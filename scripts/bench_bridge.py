@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Benchmark of robot_sim_bridge: prints figures, asserts nothing.
 
-1. physics rate of SimCore alone (steps/s; 7 joints; P1's planar locks + 74 N, and all free);
+1. physics rate of SimCore alone (steps/s of wall time and, load-proof, thread CPU per step;
+   7 joints; P1's planar locks + 74 N, and all free);
 2. the sim_bridge process at real_time_factor 0 (free running): sim steps per wall second;
 3. lock-step with a minimal echo controller process (raw WaitSet; answers every joint_states
    with a joint_commands of the same stamp): steps per wall second, lock-step time-outs;
@@ -12,6 +13,12 @@
    publishing joint_commands; ``--controller nullspace`` uses nullspace_controller instead).
 Every scenario prints the CPU of sim_bridge (and of the other process) in % of one core, from
 /proc/PID/stat utime + stime over the measuring window.
+
+7. (``--only 7``) the loop thread's pieces, in one bridge process without any other ROS process
+   (a private domain): thread CPU per call of ``_on_command`` (a raw or built joint_commands,
+   whichever the package takes), ``snapshot``, ``step_once`` (P1's planar set-up, 74 N) and
+   ``_publish`` (no reader), each N times back to back (warm caches: in a full graph each costs
+   2-5x more).
 
 Run:  source scripts/env.sh && python scripts/bench_bridge.py [--seconds 5] [--only 3,6]
       [--bridge-src DIR]  (DIR holds another robot_sim_bridge package, e.g. a copy of an older
@@ -86,6 +93,59 @@ WALL = textwrap.dedent("""
 """)
 
 
+#: scenario 7: the loop thread's pieces in this process tree's python, thread CPU per call
+PIECES = textwrap.dedent("""
+    import os, sys, time
+    import rclpy, robot_sim_bridge
+    from rclpy.serialization import deserialize_message, serialize_message
+    from sensor_msgs.msg import JointState
+    from robot_sim_bridge.ros import bridge_node
+    rclpy.init(args=["--ros-args", "--params-file", sys.argv[1]])
+    node = bridge_node.SimBridge()
+    loop = node.loop
+    tt = time.thread_time_ns
+    def per_call(fn, n):
+        t = tt()
+        for i in range(n):
+            fn(i)
+        return (tt() - t) / n / 1e3
+    msg = JointState(name=["joint_s", "joint_u", "joint_b"], position=[0.6, -1.7, 1.2],
+                     velocity=[0.0, 0.0, 0.0])
+    raws = []
+    for i in range(5000):
+        msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(loop.stamp_ns + i, 10**9)
+        raws.append(serialize_message(msg))
+    raw_in = "raw=True" in open(bridge_node.__file__).read()
+    cmds = raws if raw_in else [deserialize_message(r, JointState) for r in raws]
+    node.sim.set_wrench([0.0, -74.0, 0.0], [0.0, 0.0, 0.0])
+    out = {"_on_command (" + ("raw bytes" if raw_in else "built message") + ")":
+           per_call(lambda i: node._on_command(cmds[i]), 5000),
+           "snapshot": per_call(lambda i: loop.snapshot(), 5000),
+           "step_once": per_call(lambda i: loop.step_once(), 3000)}
+    snap = loop.snapshot()
+    out["_publish (no reader)"] = per_call(lambda i: node._publish(snap), 5000)
+    print("package", os.path.dirname(robot_sim_bridge.__file__))
+    print(", ".join(f"{k} {v:.1f} us" for k, v in out.items()))
+    node.destroy_node()
+    rclpy.shutdown()
+""")
+
+
+def loop_pieces() -> str:
+    """Scenario 7 in a child process (the --bridge-src package first on its path)."""
+    import subprocess
+
+    from stiffness_bringup.process_graph import pick_domain_id, ros_env
+
+    extra = {"PYTHONPATH": BRIDGE_SRC + os.pathsep + os.environ.get("PYTHONPATH", "")} \
+        if BRIDGE_SRC else None
+    env = ros_env(pick_domain_id(random.SystemRandom().randrange(1 << 30)), extra)
+    run = subprocess.run([sys.executable, "-c", PIECES, str(CONFIG)], env=env,
+                         capture_output=True, text=True, timeout=300)
+    lines = [line for line in run.stdout.splitlines() if not line.startswith("[")]
+    return "\n   ".join(lines) if run.returncode == 0 else run.stderr[-2000:]
+
+
 def cpu_seconds(pid: int) -> float:
     """utime + stime of ``pid`` (all threads) in seconds, from /proc/PID/stat."""
     fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
@@ -119,11 +179,12 @@ def physics_rate(seconds: float, locked: bool) -> float:
         for i in (1, 2, 4, 6):
             sim.lock(i, q0[i])
     sim.set_wrench([74.0, 0.0, 0.0], [0.0, 0.0, 0.0])
-    n, t0 = 0, time.perf_counter()
+    n, t0, c0 = 0, time.perf_counter(), time.thread_time()
     while time.perf_counter() - t0 < seconds:
         sim.step()
         n += 1
     rate = n / (time.perf_counter() - t0)
+    physics_rate.cpu_us = (time.thread_time() - c0) / n * 1e6   # CPU per step: load-proof
     sim.close()
     return rate
 
@@ -258,7 +319,8 @@ def report_periods(label: str, r: dict) -> None:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=5.0)
-    parser.add_argument("--only", default="1,2,3,4,5,6", help="scenario numbers, e.g. 3,6")
+    parser.add_argument("--only", default="1,2,3,4,5,6", help="scenario numbers, e.g. 3,6 "
+                        "(7: the loop thread's pieces, not in the default set)")
     parser.add_argument("--controller", choices=("wall", "nullspace"), default="wall",
                         help="the wall-mode controller of scenario 6")
     parser.add_argument("--executor", choices=("single", "events"), default=None,
@@ -274,8 +336,10 @@ def main() -> None:
     only = {int(x) for x in args.only.split(",")}
     print(f"load average before: {os.getloadavg()}, cores {os.cpu_count()}")
     if 1 in only:
-        print(f"1. SimCore physics, planar locks + 74 N: {physics_rate(s, True):8.0f} steps/s")
-        print(f"1. SimCore physics, 7 joints free + 74 N: {physics_rate(s, False):8.0f} steps/s")
+        for locked, label in ((True, "planar locks + 74 N"), (False, "7 joints free + 74 N")):
+            rate = physics_rate(s, locked)
+            print(f"1. SimCore physics, {label}: {rate:8.0f} steps/s (wall), "
+                  f"{physics_rate.cpu_us:.1f} us CPU per step")
     if 2 in only:
         r = run_bridge({"real_time_factor": 0.0}, s)
         print(f"2. sim_bridge rtf 0 (free running, 1 reliable subscriber): {steps_per_s(r):8.0f}"
@@ -299,6 +363,9 @@ def main() -> None:
     if 6 in only:
         r = run_bridge({"real_time_factor": 1.0}, s, beside=args.controller)
         report_periods(f"6. sim_bridge rtf 1.0 + {args.controller} controller at 1 kHz", r)
+    if 7 in only:
+        print(f"7. the loop thread's pieces, thread CPU per call (one process, warm):\n   "
+              f"{loop_pieces()}")
     print(f"load average after: {os.getloadavg()}")
 
 

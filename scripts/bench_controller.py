@@ -5,6 +5,10 @@ rclpy-timer baseline measured in the same run.
 Usage (after scripts/setup.sh):
     source scripts/env.sh && python scripts/bench_controller.py [--duration 20] [--phases ...]
     python scripts/bench_controller.py --cycle-only [--cycles 20000]   # no ROS: per-cycle cost
+    python scripts/bench_controller.py --lockstep-only [--controller-src DIR]
+        # one lock-step controller process alone: thread CPU per answered joint_states (the
+        # loop thread's _answer: parse, cycle, command, controller_state at 100 Hz), DIR: another
+        # nullspace_stiffness_controller package first on its path (before/after in one run)
 
 Every phase runs next to the PyBullet bridge at real_time_factor 1.0 (1 kHz physics, joint_states
 at 1 kHz) on a private loopback DDS domain. An OUTSIDE subscriber process (raw rcl WaitSet, takes
@@ -348,6 +352,54 @@ def message_path_only(n: int = 20000) -> dict[str, tuple[float, float, float]]:
     return out
 
 
+LOCKSTEP_ANSWER = r"""
+import os, sys, time
+import rclpy
+import nullspace_stiffness_controller as pkg
+from rclpy.serialization import serialize_message
+from sensor_msgs.msg import JointState
+from nullspace_stiffness_controller.ros.controller_node import NullspaceController
+rclpy.init(args=["--ros-args", "--params-file", sys.argv[1], "-p", "use_sim_time:=true"])
+node = NullspaceController()
+names = ["joint_s", "joint_l", "joint_e", "joint_u", "joint_r", "joint_b", "joint_t"]
+msg = JointState(name=names, position=[0.6, 1.5707963267948966, -1.5707963267948966, -1.7, 0.0,
+                                       1.2, 0.0], velocity=[0.0] * 7, effort=[0.0] * 7)
+n = int(sys.argv[2])
+raws = []
+for i in range(n + 500):
+    msg.header.stamp.sec, msg.header.stamp.nanosec = divmod((i + 1) * 1_000_000, 10**9)
+    raws.append(serialize_message(msg))
+for raw in raws[:500]:
+    node._answer(raw)
+t = time.thread_time_ns()
+for raw in raws[500:]:
+    node._answer(raw)
+us = (time.thread_time_ns() - t) / n / 1e3
+print(f"package {os.path.dirname(pkg.__file__)}: mode {node.mode}, {us:.1f} us CPU per answered "
+      f"joint_states ({n} messages, status {node.rt.status()[0]})", flush=True)
+node.shutdown()
+node.destroy_node()
+rclpy.shutdown()
+"""
+
+
+def lockstep_answer_only(n: int, src: str) -> str:
+    """LOCKSTEP_ANSWER in a child process on a private domain (``src`` first on its path)."""
+    import random
+    import subprocess
+
+    from stiffness_bringup import graphs
+    from stiffness_bringup.process_graph import pick_domain_id, ros_env
+
+    extra = {"PYTHONPATH": src + os.pathsep + os.environ.get("PYTHONPATH", "")} if src else None
+    env = ros_env(pick_domain_id(random.SystemRandom().randrange(1 << 30)), extra)
+    cfg = graphs.config_path("nullspace_stiffness_controller", "sia10f_planar.yaml")
+    run = subprocess.run([sys.executable, "-c", LOCKSTEP_ANSWER, str(cfg), str(n)], env=env,
+                         capture_output=True, text=True, timeout=600)
+    lines = [line for line in run.stdout.splitlines() if line.startswith("package")]
+    return lines[-1] if run.returncode == 0 and lines else run.stderr[-2000:]
+
+
 def print_cycle_only(n: int) -> None:
     for label, res in (("CommandIntegrator.cycle", compute_only(n)),
                        ("runtime loop path (watchdog + cycle + state capture)",
@@ -368,7 +420,17 @@ def main() -> int:
                     help="only the in-process cycle costs (no ROS): CommandIntegrator.cycle and "
                          "the runtime's per-cycle loop path, planar and 7-DoF")
     ap.add_argument("--cycles", type=int, default=20000, help="cycles per set-up (--cycle-only)")
+    ap.add_argument("--lockstep-only", action="store_true",
+                    help="only the lock-step controller's CPU per answered joint_states (one "
+                         "process, no other node)")
+    ap.add_argument("--controller-src", default="",
+                    help="--lockstep-only: directory put first on the controller's PYTHONPATH "
+                         "(another nullspace_stiffness_controller package)")
     args = ap.parse_args()
+    if args.lockstep_only:
+        print(f"load average {os.getloadavg()[0]:.2f}: "
+              f"{lockstep_answer_only(args.cycles // 4, args.controller_src)}")
+        return 0
     if args.cycle_only:
         print_cycle_only(args.cycles)
         return 0

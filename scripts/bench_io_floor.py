@@ -9,6 +9,11 @@ Two processes ping-pong a 7-joint JointState (RELIABLE) N times:
 Prints round trips/s and the CPU per message of each side (from /proc/<pid>/stat, utime+stime) and
 the ratio waitset/executor measured in the same run. Run in the project env:
     source scripts/env.sh && python scripts/bench_io_floor.py [--trips 5000]
+    python scripts/bench_io_floor.py --primitives     # the rcl calls of the 1 kHz paths, one by one
+``--primitives``: thread CPU per call in this process (time.thread_time_ns) of a take that finds
+nothing and of a take with a message queued (raw bytes vs a built JointState), of one WaitSet
+wait (clear, add, wait(0)), and of publish_raw of a 7-joint JointState at 1 kHz with 0..3 reliable
+reader processes (each reader costs the writer's thread a shared-memory push and a wake-up).
 Every process gets ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST and a private ROS_DOMAIN_ID.
 """
 from __future__ import annotations
@@ -103,11 +108,143 @@ def run(mode: str, trips: int, domain: int) -> dict:
             "pong_cpu_us_per_msg": (c1[pong.pid] - c0[pong.pid]) / trips * 1e6}
 
 
+READER = r'''
+import rclpy
+from rclpy.node import Node
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rclpy.callback_groups import CallbackGroup
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+from sensor_msgs.msg import JointState
+class Never(CallbackGroup):
+    def can_execute(self, e): return False
+    def beginning_execution(self, e): return False
+    def ending_execution(self, e): pass
+rclpy.init(); node = Node("reader")
+sub = node.create_subscription(JointState, "prim", lambda m: None,
+                               QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE),
+                               callback_group=Never())
+ws = _rclpy.WaitSet(1, 0, 0, 0, 0, 0, node.context.handle)
+while True:
+    with sub.handle:
+        while sub.handle.take_message(JointState, True) is not None:
+            pass
+        ws.clear_entities(); ws.add_subscription(sub.handle); ws.wait(500_000_000)
+'''
+
+
+def primitives(domain: int, seconds: float = 3.0) -> None:
+    """Thread CPU per rcl call (us) in this process; readers are separate processes."""
+    import time
+
+    env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST", ROS_DOMAIN_ID=str(domain))
+    os.environ.update(env)
+    import rclpy
+    from rclpy.callback_groups import CallbackGroup
+    from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+    from rclpy.node import Node
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from rclpy.serialization import serialize_message
+    from sensor_msgs.msg import JointState
+
+    class Never(CallbackGroup):
+        def can_execute(self, e): return False
+        def beginning_execution(self, e): return False
+        def ending_execution(self, e): return None
+
+    tt = time.thread_time_ns
+    rclpy.init()
+    node = Node("primitives")
+    qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)
+    sub = node.create_subscription(JointState, "self", lambda m: None, qos,
+                                   callback_group=Never())
+    pub_self = node.create_publisher(JointState, "self", qos)
+    h = sub.handle
+    ws = _rclpy.WaitSet(1, 0, 0, 0, 0, 0, node.context.handle)
+    raw = serialize_message(JointState(name=[f"joint_{c}" for c in "slexrbt"],
+                                       position=[0.1] * 7, velocity=[0.0] * 7, effort=[0.0] * 7))
+
+    def per_call(fn, n=20000) -> float:
+        t = tt()
+        for _ in range(n):
+            fn()
+        return (tt() - t) / n / 1e3
+
+    def take_none(raw_mode):
+        def f():
+            with h:
+                h.take_message(JointState, raw_mode)
+        return f
+
+    def wait0():
+        with h:
+            ws.clear_entities()
+            ws.add_subscription(h)
+            ws.wait(0)
+
+    def take_queued(raw_mode, n=1000) -> float:
+        impl = pub_self.handle
+        for _ in range(n):
+            with impl:
+                impl.publish_raw(raw)
+        time.sleep(0.3)
+        t, k = tt(), 0
+        with h:
+            while h.take_message(JointState, raw_mode) is not None:
+                k += 1
+        return (tt() - t) / max(k, 1) / 1e3
+
+    while pub_self.get_subscription_count() < 1:
+        time.sleep(0.05)
+    time.sleep(0.5)
+    print(f"take, nothing queued:    raw {per_call(take_none(True)):6.2f} us, "
+          f"message {per_call(take_none(False)):6.2f} us")
+    print(f"take, a message queued:  raw {take_queued(True):6.2f} us, "
+          f"message (JointState built) {take_queued(False):6.2f} us")
+    print(f"WaitSet clear + add + wait(0), 1 subscription: {per_call(wait0, 5000):6.2f} us")
+    pub = node.create_publisher(JointState, "prim", QoSProfile(
+        depth=100, reliability=ReliabilityPolicy.RELIABLE))
+    impl = pub.handle
+    readers = []
+    try:
+        for k in range(4):
+            while len(readers) < k:
+                readers.append(subprocess.Popen([sys.executable, "-c", READER], env=env))
+            t_end = time.monotonic() + 20.0
+            while pub.get_subscription_count() < k and time.monotonic() < t_end:
+                time.sleep(0.05)
+            time.sleep(1.0)
+            cpu, n, w0 = 0, 0, time.perf_counter()
+            nxt = w0
+            while time.perf_counter() - w0 < seconds:
+                t = tt()
+                with impl:
+                    impl.publish_raw(raw)
+                cpu += tt() - t
+                n += 1
+                nxt += 1e-3
+                gap = nxt - time.perf_counter()
+                if gap > 0.0:
+                    time.sleep(gap)
+            print(f"publish_raw (7-joint JointState, 1 kHz) with {k} reliable reader process(es):"
+                  f" {cpu / n / 1e3:6.1f} us per call")
+    finally:
+        for r in readers:
+            r.kill()
+        node.destroy_node()
+        rclpy.shutdown()
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--trips", type=int, default=5000)
     ap.add_argument("--domain", type=int, default=150 + os.getpid() % 70)
+    ap.add_argument("--primitives", action="store_true",
+                    help="the cost of each rcl call of the 1 kHz paths instead of the ping-pong")
     a = ap.parse_args()
+    if a.primitives:
+        print(f"load average {os.getloadavg()[0]:.2f} (2 cores shared)")
+        primitives(a.domain)
+        return 0
     print(f"load average {os.getloadavg()[0]:.2f} (2 cores shared: compare the ratio)")
     res = [run(m, a.trips, a.domain) for m in ("executor", "waitset")]
     for r in res:

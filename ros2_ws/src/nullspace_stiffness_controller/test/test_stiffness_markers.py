@@ -117,3 +117,30 @@ def test_marker_messages_carry_the_scene():
     q = [m.pose.orientation.x, m.pose.orientation.y, m.pose.orientation.z, m.pose.orientation.w]
     assert np.allclose(q, item.orientation) and m.lifetime.nanosec == 300_000_000
     assert m.header.frame_id == "base_link" and m.scale.x > 0
+
+
+@pytest.mark.parametrize("axes", [["x", "y"], ["x", "y", "z"], ["x", "y", "z", "rx", "ry", "rz"]])
+def test_cdr_markers_read_back_as_the_messages_to_marker_builds(axes):
+    """The bytes the node publishes (marker_cdr) = rclpy's serialization of to_marker's
+    MarkerArray, for the node's self-check scene and for random SPD stiffnesses."""
+    from rclpy.serialization import deserialize_message, serialize_message
+    from std_msgs.msg import Header
+    from visualization_msgs.msg import MarkerArray
+
+    from nullspace_stiffness_controller.ros.marker_cdr import encode_markers
+    from nullspace_stiffness_controller.ros.stiffness_markers import _KIND, raw_check, to_marker
+
+    assert raw_check(axes) == ""
+    rng = np.random.default_rng(len(axes))
+    m = len(axes)
+    for lifetime in (0.3, 1.0, 2.75):
+        scene = build_scene(rng.normal(size=3), axes, {"compliance": _spd(rng, m),
+                                                       "paper": _spd(rng, m)}, _spd(rng, m),
+                            (_spd(rng, m), axes, "static_lsq"), active_model="paper")
+        header = Header(frame_id="base_link")
+        header.stamp.sec, header.stamp.nanosec = 1_797_000_000, 999_999_999
+        ref = MarkerArray(markers=[to_marker(i, header, lifetime) for i in scene.items])
+        raw = encode_markers(scene.items, _KIND, "base_link", 1_797_000_000, 999_999_999,
+                             lifetime)
+        assert deserialize_message(raw, MarkerArray) == \
+            deserialize_message(serialize_message(ref), MarkerArray)

@@ -11,8 +11,8 @@ import math
 import numpy as np
 from hypothesis import given, settings, strategies as st
 
-from robot_sim_bridge.sim.commands import (InputRejected, parse_joint_command, parse_lock_request,
-                                           parse_wrench)
+from robot_sim_bridge.sim.commands import (CommandParser, InputRejected, parse_joint_command,
+                                           parse_lock_request, parse_wrench)
 from robot_sim_bridge.sim.rejections import RejectionLog
 
 NAMES = ["joint_s", "joint_l", "joint_e", "joint_u", "joint_r", "joint_b", "joint_t"]
@@ -68,6 +68,36 @@ def test_valid_commands_are_applied_exactly(data):
     pos = [data.draw(st.floats(LOW[NAMES.index(n)], UP[NAMES.index(n)])) for n in names]
     cmd = parse_joint_command(names, pos, [], NAMES, np.zeros(7, bool), LOW, UP, VMAX)
     assert cmd.positions == {NAMES.index(n): p for n, p in zip(names, pos)}
+
+
+PARSER = CommandParser(NAMES, LOW, UP, VMAX)    # one cache across all examples, as in the node
+
+
+@settings(max_examples=1500, deadline=None)
+@given(names=st.lists(st.sampled_from(NAMES[:4] + ["joint_x"]), max_size=5),
+       pos=st.lists(number, max_size=5), vel=st.lists(number, max_size=5),
+       locked=st.lists(st.booleans(), min_size=7, max_size=7), repeat=st.integers(1, 3))
+def test_cached_parser_gives_exactly_what_parse_joint_command_gives(names, pos, vel, locked,
+                                                                    repeat):
+    """The node's CommandParser (names cached) = parse_joint_command: the same accepted values
+    (index, position, velocity; velocity 0 where none was given) or the same reason and kind."""
+    locked = np.array(locked)
+    try:
+        cmd = parse_joint_command(names, pos, vel, NAMES, locked, LOW, UP, VMAX)
+    except InputRejected as exc:
+        for _ in range(repeat):
+            try:
+                PARSER.parse(names, tuple(pos), tuple(vel), locked)
+            except InputRejected as got:
+                assert (got.reason, got.kind) == (exc.reason, exc.kind)
+            else:
+                raise AssertionError(f"accepted what parse_joint_command refuses: {exc}")
+        return
+    index = tuple(cmd.positions)
+    want = (index, tuple(cmd.positions[i] for i in index),
+            tuple(cmd.velocities.get(i, 0.0) for i in index), cmd.warnings)
+    for _ in range(repeat):
+        assert PARSER.parse(names, tuple(pos), tuple(vel), locked) == want
 
 
 vec = st.lists(st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.floats(-2e3, 2e3)),

@@ -1,7 +1,8 @@
 """sim_bridge process, issue 13: a command beyond the limits moves nothing, a controller that
-goes away leaves the arm held (reported) and a new one is accepted, and a stream of generated
-bad messages is refused one by one (counted in bridge_status, reasons logged) while the last
-good state stays in effect. Positions in rad, forces in N."""
+goes away leaves the arm held (reported) and a new one is accepted, stale and out-of-order
+stamped commands are refused (a writer's queue delivered after an outage), and a stream of
+generated bad messages is refused one by one (counted in bridge_status, reasons logged) while
+the last good state stays in effect. Positions in rad, forces in N, stamps in ns."""
 import math
 import threading
 import time
@@ -93,6 +94,52 @@ def test_no_controller_holds_reports_and_a_new_controller_is_accepted(bridge):
     finally:
         done.set()
         thread.join(2.0)
+    assert proc.alive
+
+
+@pytest.mark.ros
+def test_stale_and_out_of_order_commands_are_refused_and_a_fresh_one_followed(bridge):
+    """Real time, hand-made stamped commands (sim time, like a lock-stepped controller's): one
+    stamped before the newest accepted one is refused as out of order; a burst stamped just
+    after it but arriving 0.3 s of sim time later (> command_timeout 0.1 s) as stale, logged
+    once, counted, nothing of them applied; the next command stamped now is followed."""
+    graph, proc, probe = bridge(params={"real_time_factor": 1.0})
+    status = watch_status(probe)
+    probe.wait_sim(0.01)
+    probe.wait_until(lambda: probe.pub_cmd.get_subscription_count() > 0, 20, "command sub")
+
+    def now_ns() -> int:                  # the newest sim time the probe knows of
+        return int(round(probe.bridge_time() * 1e9))
+
+    def rejections() -> str:
+        return status().get("rejections", "")
+
+    def at(q: float) -> bool:
+        js = probe.latest()
+        return js is not None and abs(js.position[0] - q) < 1e-6
+
+    good, bad = Q0_S + 0.01, Q0_S + 0.05
+    t_good = now_ns()
+    probe.send_command(["joint_s"], [good], stamp_ns=t_good)
+    probe.wait_until(lambda: at(good), 20, "the stamped command followed")
+    probe.send_command(["joint_s"], [bad], stamp_ns=t_good - 1_000_000)
+    probe.wait_until(lambda: "joint_commands: out_of_order 1" in rejections(), 20,
+                     "out-of-order command counted")
+    probe.wait_sim(0.3)                               # the bridge's clock moves on
+    for k in range(1, 6):                             # a queued burst, stamped after t_good
+        probe.send_command(["joint_s"], [bad], stamp_ns=t_good + k * 1_000_000)
+    probe.wait_until(lambda: "joint_commands: stale 5" in rejections(), 20,
+                     "stale commands counted")
+    probe.wait_sim(0.1)
+    assert probe.latest().position[0] == pytest.approx(good, abs=1e-6)   # none applied
+    log = proc.log()
+    assert "out of order, command refused" in log
+    assert log.count("stale command refused") == 1, log[-3000:]           # once per burst
+    assert "stale command refused" in status()["last_rejection"]
+    fresh = Q0_S + 0.02
+    probe.send_command(["joint_s"], [fresh], stamp_ns=now_ns())
+    probe.wait_until(lambda: at(fresh), 20, "a fresh command followed")
+    assert status()["commands_rejected"] == "6"
     assert proc.alive
 
 

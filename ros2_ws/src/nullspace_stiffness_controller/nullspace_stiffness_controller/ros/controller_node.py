@@ -30,7 +30,9 @@ cycle (``loop_mode``):
   the WaitSet (RELIABLE, KEEP_LAST 1000: nothing lost) and answers EVERY message, in order, with
   exactly one command stamped with the message's stamp; the configuration advances one cycle per
   1/rate of stamp time. controller_state is decimated by the message stamps (every 1/state_rate of
-  sim time). Watchdog in this mode: a stamp gap > watchdog_timeout (or a stamp going backwards: a
+  sim time). The node's ROS clock follows the joint_states stamps (:mod:`.stamp_clock`, 10 ms
+  steps) instead of a /clock subscription: no executor dispatch per /clock message. Watchdog
+  in this mode: a stamp gap > watchdog_timeout (or a stamp going backwards: a
   new or reset simulation) re-initialises q_cmd from the measured joints; no message for
   max(watchdog_timeout, SILENCE_LIMIT) WALL seconds is reported ``joint_states stale`` (there is
   nothing to answer, so nothing is commanded). Sim-time timers are not used on the 1 kHz path.
@@ -68,6 +70,7 @@ from ..runtime.params import SCHEMA, refusal
 from . import controller_messages as msgs
 from .joint_state_cdr import JointStateWriter, read_joint_state
 from .polled_subscription import PolledSubscription
+from .stamp_clock import StampClock
 from .spin import spin_node
 from .stiffness_markers import StiffnessMarkers
 
@@ -133,6 +136,9 @@ class NullspaceController(Node):
         else:                                    # the newest one per cycle is all that counts
             js_qos = qos_profile_sensor_data
         self.js = PolledSubscription(self, JointState, "joint_states", js_qos)
+        # joint_states mode under sim time: the node clock from the stamps, no /clock callbacks
+        self.stamp_clock = StampClock(self) if (self.mode == "joint_states" and
+                                                self.sim_time) else None
         self.create_subscription(StiffnessMatrix, "desired_stiffness", self._on_stiffness, 10)
         self.create_subscription(PoseStamped, "tcp_target", self._on_target, 10)
         self.create_service(SetBool, "enable", self._on_enable)
@@ -179,8 +185,10 @@ class NullspaceController(Node):
 
     # ------------------------------------------------------------------ output
     def _publish_command(self, sec: int, nanosec: int, res) -> None:
-        if self._cmd_cdr is not None:
-            self.cmd_pub.publish(self._cmd_cdr.fill(sec, nanosec, res.q_cmd, res.velocity))
+        if self._cmd_cdr is not None:       # the bytes straight to the C publisher (its handle)
+            handle = self.cmd_pub.handle
+            with handle:
+                handle.publish_raw(self._cmd_cdr.fill(sec, nanosec, res.q_cmd, res.velocity))
             return
         cmd = self._cmd
         cmd.header.stamp.sec = sec
@@ -270,6 +278,8 @@ class NullspaceController(Node):
         start = time.monotonic()
         self._last_arrival = start
         sec, nanosec, names, positions = self._joint_state(raw)
+        if self.stamp_clock is not None:
+            self.stamp_clock.advance(sec, nanosec)
         t = sec + 1e-9 * nanosec
         self.rt.on_joint_states(names, positions, t, t)
         res = self._stamp_cycle(t)

@@ -28,6 +28,7 @@ _LE_CDR = (b"\x00\x01", b"\x00\x03")    # CDR_LE, PL_CDR_LE encapsulation identi
 _U32 = struct.Struct("<I")
 _STAMP = struct.Struct("<iI")
 _ORIGIN = 4                             # alignment is counted from the end of the header
+_LAST = None                            # names_cache key of (prefix bytes, its end, names)
 
 
 def _align(offset: int, size: int) -> int:
@@ -40,11 +41,23 @@ def read_joint_state(raw: bytes, names_cache: dict | None = None):
 
     ``names``: a list of str, the SAME list object for the same names when ``names_cache`` (a
     dict owned by the caller) is given, so consumers may cache per names object; ``positions``:
-    a read-only float64 array view of ``raw`` [rad]."""
+    a read-only float64 array view of ``raw`` [rad]. With ``names_cache``, a message whose bytes
+    from the stamp to the position count equal the previous one's (same frame_id and names: a
+    1 kHz stream) skips the names: one slice comparison instead of parsing them."""
     try:
         if raw[:2] not in _LE_CDR or sys.byteorder != "little":
             return None
         sec, nanosec = _STAMP.unpack_from(raw, 4)
+        last = names_cache.get(_LAST) if names_cache is not None else None
+        if last is not None and raw[12:last[1]] == last[0]:
+            o = last[1]
+            (npos,) = _U32.unpack_from(raw, o)
+            o += 4
+            if npos:
+                o = _align(o, 8)
+            if o + 8 * npos > len(raw):
+                return None
+            return sec, nanosec, last[2], np.frombuffer(raw, dtype="<f8", count=npos, offset=o)
         o = 12
         (length,) = _U32.unpack_from(raw, o)        # header.frame_id
         o = _align(o + 4 + length, 4)
@@ -57,6 +70,7 @@ def read_joint_state(raw: bytes, names_cache: dict | None = None):
             keys.append(raw[o + 4:o + 3 + length])   # without the NUL
             o += 4 + length
         o = _align(o, 4)
+        names_end = o
         (npos,) = _U32.unpack_from(raw, o)
         o += 4
         if npos:
@@ -75,6 +89,7 @@ def read_joint_state(raw: bytes, names_cache: dict | None = None):
             if len(names_cache) > 16:
                 names_cache.clear()
             names = names_cache[key] = [k.decode() for k in key]
+        names_cache[_LAST] = (bytes(raw[12:names_end]), names_end, names)
     return sec, nanosec, names, positions
 
 

@@ -7,7 +7,10 @@ modelled K_x at q_cmd by both models, the K_xd in effect and the last valid iden
 controller has started (no model yet). Runs in the executor thread on a copy of the model (own
 Pinocchio data) and copies of q_cmd, K_q, K_xd taken in O(1) (``CommandIntegrator.capture``: the
 lock is held for a few reads only): the control loop is never disturbed. Each marker lives 3 periods (min 1 s), so a stiffness
-that stops being available disappears.
+that stops being available disappears. The MarkerArray goes out as CDR bytes written by
+:mod:`.marker_cdr` (no Marker/Point messages built: ~1.1 ms less per publish), once a sample
+scene's bytes were found to deserialize to exactly the messages :func:`to_marker` builds;
+otherwise (logged) as those messages.
 """
 from __future__ import annotations
 
@@ -17,6 +20,7 @@ import numpy as np
 from builtin_interfaces.msg import Duration
 from geometry_msgs.msg import Point
 from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rclpy.serialization import deserialize_message, serialize_message
 from std_msgs.msg import ColorRGBA
 from stiffness_msgs.msg import StiffnessEstimate
 from stiffness_params.clock_check import ClockCheck
@@ -24,6 +28,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 from ..core.stiffness import compliance_stiffness, paper_stiffness
 from ..runtime.marker_scene import SceneItem, build_scene
+from .marker_cdr import encode_markers
 
 FRAME = "base_link"
 TOPIC = "stiffness_markers"
@@ -51,6 +56,27 @@ def to_marker(item: SceneItem, header, lifetime: float) -> Marker:
     return m
 
 
+def raw_check(axes) -> str:
+    """"" if :func:`encode_markers` of a sample scene over ``axes`` (every kind of item) reads
+    back exactly as the MarkerArray of :func:`to_marker`, else the difference."""
+    from std_msgs.msg import Header
+
+    m = len(axes)
+    K = np.diag(np.linspace(4e5, 1e5, m)) + 1e4 * (np.ones((m, m)) - np.eye(m))
+    scene = build_scene([0.7, -0.1, 0.36], axes, {"compliance": K, "paper": 1.1 * K}, 0.9 * K,
+                        (0.8 * K, list(axes), "static_lsq"), active_model="compliance")
+    header = Header(frame_id=FRAME)
+    header.stamp.sec, header.stamp.nanosec = 12, 345678
+    ref = MarkerArray(markers=[to_marker(i, header, 1.5) for i in scene.items])
+    try:
+        got = deserialize_message(encode_markers(scene.items, _KIND, FRAME, 12, 345678, 1.5),
+                                  MarkerArray)
+    except Exception as exc:  # noqa: BLE001 - any decoding error: do not use the bytes
+        return f"{type(exc).__name__}: {exc}"
+    return "" if got == deserialize_message(serialize_message(ref), MarkerArray) else \
+        "the decoded markers differ from to_marker's"
+
+
 def _matrix(msg) -> tuple[np.ndarray, list[str]] | None:
     data = np.asarray(msg.data, dtype=float)
     m = len(msg.axes)
@@ -72,6 +98,10 @@ class StiffnessMarkers:
         self.clock_check = ClockCheck(node.get_name(), node.get_logger().warning)
         qos = QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE)
         self.pub = node.create_publisher(MarkerArray, TOPIC, qos)
+        self.raw_reason = raw_check(list(runtime.task_axes))
+        if self.raw_reason:
+            node.get_logger().warning(f"stiffness_markers as ordinary messages: the CDR writer "
+                                      f"failed its self-check ({self.raw_reason})")
         node.create_subscription(StiffnessEstimate, "stiffness_estimate", self._on_estimate, 5)
         # clock: the node's steady clock (runs without /clock); None = the node clock
         node.create_timer(1.0 / float(rate), self.publish, clock=clock)
@@ -122,6 +152,13 @@ class StiffnessMarkers:
         for name, reason in scene.skipped.items():
             if reason != "not available":
                 self._log_once(name, f"stiffness_markers: {name} not drawn: {reason}")
+        if not self.raw_reason:
+            sec, nanosec = divmod(self.node.get_clock().now().nanoseconds, 1_000_000_000)
+            handle = self.pub.handle
+            with handle:
+                handle.publish_raw(encode_markers(scene.items, _KIND, FRAME, sec, nanosec,
+                                                  self.lifetime))
+            return
         header = self._header()
         self.pub.publish(MarkerArray(markers=[to_marker(i, header, self.lifetime)
                                               for i in scene.items]))

@@ -268,7 +268,8 @@ class CommandIntegrator:
         q, K_q, name, x_d, K_d, K_t = self.capture() if state is None else state
         q, x_d, K_d, K_t = q.copy(), x_d.copy(), K_d.copy(), K_t.copy()
         model = self.model if model is None else model
-        J = model.jacobian(q)
+        J = model.jacobian(q)                    # also updates the tool placement: x below
+        x = model.placement_and_error(x_d)[2].copy()
         sv = np.linalg.svd(J, compute_uv=False)
         singular = not (np.all(np.isfinite(sv)) and sv[-1] > SINGULAR_RATIO * sv[0])
         K_x = np.full((model.m, model.m), np.nan)
@@ -278,7 +279,7 @@ class CommandIntegrator:
             except np.linalg.LinAlgError:
                 singular = True
             singular = singular or not np.all(np.isfinite(K_x))
-        return {"q_cmd": q, "x": model.fk(q), "x_d": x_d, "K_x": K_x,
+        return {"q_cmd": q, "x": x, "x_d": x_d, "K_x": K_x,
                 "K_xd": K_d, "K_target": K_t, "model": name, "singular": singular,
                 "sigma_min": float(sv[-1]) if sv.size else 0.0}
 

@@ -6,7 +6,8 @@ Two views of the same samples:
 - cumulative histograms since start (1 us bins up to ``max_time``), from which the benchmark reads
   run-long percentiles p50/p99 and the maximum without keeping every sample.
 All times are in seconds. :meth:`LoopStats.record` runs every cycle of the 1 kHz loop: O(1), no
-numpy allocation (preallocated ring buffers as Python lists, one histogram bin increment each).
+numpy call (preallocated ring buffers as Python lists; the histograms bin their samples in
+batches).
 """
 from __future__ import annotations
 
@@ -37,23 +38,35 @@ class TimingSummary:
 
 
 class _Histogram:
+    """Counts per ``resolution`` bin up to ``max_time`` (the last bin takes everything above).
+    ``add`` only appends to a Python list (O(1), no numpy per sample); the pending values are
+    binned in one ``np.bincount`` every FLUSH samples and before any quantile."""
+
+    FLUSH = 4096
+
     def __init__(self, max_time: float, resolution: float):
         self.resolution = resolution
         self.counts = np.zeros(int(max_time / resolution) + 1, dtype=np.int64)
         self._last_bin = self.counts.size - 1
+        self._pending: list[float] = []
         self.maximum = 0.0
         self.n = 0
 
     def add(self, value: float) -> None:
-        i = int(value / self.resolution)
-        if i > self._last_bin:
-            i = self._last_bin
-        elif i < 0:
-            i = 0
-        self.counts[i] += 1
+        self._pending.append(value)
         if value > self.maximum:
             self.maximum = value
         self.n += 1
+        if len(self._pending) >= self.FLUSH:
+            self._flush()
+
+    def _flush(self) -> None:
+        if self._pending:
+            # int(value / resolution) per sample, as one array: truncation, then the end bins
+            i = (np.array(self._pending) / self.resolution).astype(np.int64)
+            np.clip(i, 0, self._last_bin, out=i)
+            self.counts += np.bincount(i, minlength=self.counts.size)
+            self._pending.clear()
 
     def quantile(self, q: float) -> float:
         return self.quantiles((q,))[0]
@@ -62,6 +75,7 @@ class _Histogram:
         """Several quantiles from one cumulative sum."""
         if self.n == 0:
             return [float("nan")] * len(qs)
+        self._flush()
         cum = np.cumsum(self.counts)
         return [min((int(np.searchsorted(cum, q * self.n, side="left")) + 0.5) *
                     self.resolution, self.maximum) for q in qs]
@@ -86,6 +100,7 @@ class LoopStats:
         self._compute = _Histogram(max_time, resolution)
         self._first: float | None = None
         self._last: float | None = None
+        self._window_q: dict[float, tuple[int, float]] = {}   # q -> (cycle count, value)
         self.count = 0
 
     def record(self, start: float, compute: float) -> None:
@@ -115,10 +130,21 @@ class LoopStats:
 
     def window_compute(self, q: float = 0.99) -> float:
         """Quantile ``q`` of the window's compute times (numpy's default linear interpolation,
-        from a partition: np.quantile's overhead is ~10x that of the work at n = 1000)."""
+        from a partition: np.quantile's overhead is ~10x that of the work at n = 1000). The value
+        is computed again once ``window / 10`` new cycles were recorded (else the cached one is
+        returned: controller_state asks at 100 Hz, and a partition of the 1000 samples of the
+        window costs ~30-60 us)."""
         n = min(self._i, self._size)
         if not n:
             return float("nan")
+        cached = self._window_q.get(q)
+        if cached is not None and self._i - cached[0] < max(1, self._size // 10):
+            return cached[1]
+        value = self._window_quantile(q, n)
+        self._window_q[q] = (self._i, value)
+        return value
+
+    def _window_quantile(self, q: float, n: int) -> float:
         pos = q * (n - 1)
         lo = int(math.floor(pos))
         hi = min(lo + 1, n - 1)

@@ -4,8 +4,10 @@ The contract (topics, services, parameters, QoS, units, frames, lock-step, statu
 package README. Two threads:
 - the loop thread (``sim.SimLoop``) owns the 1 kHz path: it publishes pre-built messages
   (``StatePublisher``), drains joint_commands and external_wrench itself through a raw WaitSet
-  (``PolledInputs``; no executor dispatch per message), validates them (``sim.commands``),
-  waits for the answering command in lock-step and steps the physics;
+  (``PolledInputs``; no executor dispatch per message; joint_commands taken as bytes and read
+  by ``cdr_readers``, no Python message built), validates them (``sim.commands``; the stamps'
+  order and age: ``sim.command_stamps``), waits for the answering command in lock-step and
+  steps the physics;
 - the executor (main thread) serves the services, the parameter services and a 10 Hz timer
   that publishes ``bridge_status`` and ``/diagnostics`` when something changed (else 1 Hz).
 The parameters are bound from ``robot_sim_bridge.sim.params`` (stiffness_params); the robot
@@ -24,13 +26,14 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import WrenchStamped
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
+from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 from stiffness_msgs.srv import LockJoints
 from stiffness_params import Values
 from stiffness_params.ros import ParameterBinding
 
-from ..sim.commands import InputRejected, parse_joint_command, parse_lock_request, parse_wrench
+from ..sim.commands import CommandParser, InputRejected, parse_lock_request, parse_wrench
 from ..sim.configure import apply_joint_params, apply_runtime, make_sensor, reset_to_parameters
 from ..sim.limits import joint_limits
 from ..sim.params import DEFAULT_ROBOT, bridge_schema, check_limits, locked_list
@@ -38,6 +41,7 @@ from ..sim.rejections import RejectionLog
 from ..sim.sim_core import SimCore
 from ..sim.sim_loop import SimLoop, Snapshot
 from ..sim.status import bridge_status
+from .cdr_readers import NamesCache, read_joint_state
 from .polled_inputs import PolledInputs
 from .qos import COMMAND_QOS, STATUS_QOS, WRENCH_QOS
 from .state_publisher import StatePublisher
@@ -55,8 +59,15 @@ def _start_value(node: Node, name: str, default):
     return value
 
 
-def _stamp_ns(msg) -> int:
-    return msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+def _command_view(raw: bytes, cache: NamesCache):
+    """(stamp [ns], names, position, velocity) of a raw joint_commands take: the CDR reader,
+    else (not the little-endian CDR it expects) rclpy's deserializer."""
+    view = read_joint_state(raw, cache)
+    if view is not None:
+        return view
+    msg = deserialize_message(raw, JointState)
+    return (msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec, tuple(msg.name),
+            tuple(msg.position), tuple(msg.velocity))
 
 
 class SimBridge(Node):
@@ -78,6 +89,9 @@ class SimBridge(Node):
         self.limits = joint_limits(self.sim.lower, self.sim.upper, self.sim.velocity_limit,
                                    config.limits)
         self.sim.set_velocity_limit(self.limits.velocity)
+        self.commands = CommandParser(self.sim.joint_names, self.limits.lower,
+                                      self.limits.upper, self.limits.velocity)
+        self._names_cache = NamesCache()
         reason = self._veto(values, ())
         if reason:
             raise ValueError(f"sim_bridge: bad parameters: {reason}")
@@ -104,7 +118,7 @@ class SimBridge(Node):
         if self.state.raw_reason:
             self.get_logger().warn("state topics as ordinary messages: the pre-serialized CDR "
                                    f"failed its self-check ({self.state.raw_reason})")
-        self.inputs.add(JointState, "joint_commands", COMMAND_QOS, self._on_command)
+        self.inputs.add(JointState, "joint_commands", COMMAND_QOS, self._on_command, raw=True)
         self.inputs.add(WrenchStamped, "external_wrench", WRENCH_QOS, self._on_wrench)
         self.vsa = attach_vsa(self)  # VSA mode (P3): joint_stiffness_commands; None if off
         need = int(values.lockstep_start_subscribers)
@@ -183,20 +197,23 @@ class SimBridge(Node):
                 self.get_logger().info("joint_commands resumed: following the controller",
                                        throttle_duration_sec=1.0)
 
-    def _on_command(self, msg: JointState) -> None:
+    def _on_command(self, raw: bytes) -> None:
+        """A joint_commands message (serialized bytes): validated (content, then the stamp's
+        order and age), applied from the next step on; a refusal still answers the lock-step."""
         self.commands_received += 1
-        s, lim = self.sim, self.limits
-        stamp = _stamp_ns(msg)
+        loop = self.loop
+        stamp, names, position, velocity = _command_view(raw, self._names_cache)
         try:
-            cmd = parse_joint_command(msg.name, msg.position, msg.velocity, s.joint_names,
-                                      s.locked.copy(), lim.lower, lim.upper, lim.velocity)
+            index, position, velocity, warnings = self.commands.parse(
+                names, position, velocity, self.sim.locked)
+            loop.stamps.admit(stamp, loop.stamp_ns)
         except InputRejected as exc:
             self._reject("joint_commands", exc)
-            self.loop.answer_rejected(stamp)  # answered (with nothing): do not stall a lock-step
+            loop.answer_rejected(stamp)  # answered (with nothing): do not stall a lock-step
             return
-        for warning in cmd.warnings:
+        for warning in warnings:
             self.warn(warning)
-        self.loop.submit_command(cmd, stamp)
+        loop.submit(index, position, velocity, stamp)
 
     def _on_wrench(self, msg: WrenchStamped) -> None:
         self.wrenches_received += 1

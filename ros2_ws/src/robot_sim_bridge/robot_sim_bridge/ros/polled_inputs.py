@@ -7,10 +7,14 @@ per message. ``PolledInputs.poll(timeout)`` drains every queued message of every
 per loop cycle, the rest stays queued for the next one) and hands each to its handler; when
 nothing is queued it first blocks in the WaitSet for up to ``timeout`` wall seconds.
 Returns the number of messages handled.
+
+Costs measured here (scripts/bench_bridge.py, issue 12): a take that finds nothing ~0.7 us, a raw
+take (``raw=True``: the serialized bytes, no Python message built) ~2 us, a take that builds a
+JointState ~14 us, one WaitSet wait ~25 us however many entities (the rmw attaches and detaches
+its conditions every call). Hence: drain by takes first, wait only when nothing was queued.
 """
 from __future__ import annotations
 
-from contextlib import ExitStack
 from typing import Callable
 
 from rclpy.callback_groups import CallbackGroup
@@ -38,30 +42,35 @@ class PolledInputs:
         self.node = node
         self.max_per_poll = int(max_per_poll)
         self._group = NeverExecuteGroup()
-        self._subs: list[tuple[object, type, Callable]] = []
+        self._subs: list = []          # Subscription objects (kept alive, topic names)
+        self._takes: list = []         # (C handle, msg_type, raw, handler)
         self._waitset = None
 
-    def add(self, msg_type, topic: str, qos, handler: Callable) -> None:
-        """Subscribe ``topic``; ``handler(msg)`` runs in the polling thread."""
+    def add(self, msg_type, topic: str, qos, handler: Callable, raw: bool = False) -> None:
+        """Subscribe ``topic``; ``handler(msg)`` runs in the polling thread (``msg`` the
+        serialized bytes when ``raw``)."""
         sub = self.node.create_subscription(msg_type, topic, lambda _msg: None, qos,
                                             callback_group=self._group)
-        self._subs.append((sub, msg_type, handler))
+        self._subs.append(sub)
+        self._takes.append((sub.handle, msg_type, bool(raw), handler))
         self._waitset = _rclpy.WaitSet(len(self._subs), 0, 0, 0, 0, 0,
                                        self.node.context.handle)
 
     def publisher_count(self, topic: str) -> int:
         """Matched publishers of the polled subscription of ``topic`` (0 if not subscribed)."""
-        for sub, _, _ in self._subs:
+        for sub in self._subs:
             if sub.topic_name.lstrip("/") == topic.lstrip("/") or sub.topic_name.endswith("/" + topic):
                 return sub.get_publisher_count()
         return 0
 
     def _drain(self) -> int:
         handled = 0
-        for sub, msg_type, handler in self._subs:
-            with sub.handle:
-                for _ in range(self.max_per_poll):
-                    taken = sub.handle.take_message(msg_type, False)
+        limit = self.max_per_poll
+        for handle, msg_type, raw, handler in self._takes:
+            with handle:
+                take = handle.take_message
+                for _ in range(limit):
+                    taken = take(msg_type, raw)
                     if taken is None:
                         break
                     handler(taken[0])
@@ -73,12 +82,17 @@ class PolledInputs:
         handled = self._drain()
         if handled or timeout <= 0.0 or self._waitset is None:
             return handled
-        ws = self._waitset
-        with ExitStack() as stack:
-            for sub, _, _ in self._subs:
-                stack.enter_context(sub.handle)
+        ws, takes = self._waitset, self._takes
+        entered = []
+        try:
+            for handle, _, _, _ in takes:
+                handle.__enter__()
+                entered.append(handle)
             ws.clear_entities()
-            for sub, _, _ in self._subs:
-                ws.add_subscription(sub.handle)
+            for handle in entered:
+                ws.add_subscription(handle)
             ws.wait(int(timeout * 1e9))
+        finally:
+            for handle in reversed(entered):
+                handle.__exit__(None, None, None)
         return self._drain()

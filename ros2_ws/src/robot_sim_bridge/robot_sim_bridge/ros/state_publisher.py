@@ -10,7 +10,8 @@ applied_wrench every round(1 / (pose_rate dt)) steps. Every header stamp is sim 
 The messages go out as pre-serialized CDR bytes patched per step (``cdr_writers``; rclpy's
 message conversion was ~half of the bridge's CPU at 1 kHz), once ``cdr_check.verify`` has
 decoded them exactly with rclpy and rosbags; otherwise (``raw_reason`` says why) as ordinary
-messages, the same fields.
+messages, the same fields. The bytes go straight to the C publisher's ``publish_raw`` (under its
+handle, as ``Publisher.publish`` does, without its per-call type dispatch).
 """
 from __future__ import annotations
 
@@ -29,6 +30,13 @@ FRAME = "base_link"
 def every(rate: float, dt: float) -> int:
     """Steps between two messages of a ``rate`` [Hz] topic at step ``dt`` [s] (>= 1)."""
     return max(1, int(round(1.0 / (rate * dt))))
+
+
+def _send(publisher, data: bytes) -> None:
+    """``publisher.publish(data)`` for bytes: the C publisher's publish_raw under its handle."""
+    handle = publisher.handle
+    with handle:
+        handle.publish_raw(data)
 
 
 def _stamp(header, ns: int) -> None:
@@ -76,19 +84,18 @@ class StatePublisher:
     def _publish_raw(self, s: Snapshot) -> None:
         """Publish the state of one step as CDR bytes (decimated topics when due)."""
         ns, step = s.stamp_ns, s.step
-        self.pub_js.publish(self.cdr_js.fill(ns, s.q.tolist(), s.qd.tolist(),
-                                                s.tau.tolist()))
+        _send(self.pub_js, self.cdr_js.fill(ns, s.q.tolist(), s.qd.tolist(), s.tau.tolist()))
         if self.clock_every and step % self.clock_every == 0:
-            self.pub_clock.publish(self.cdr_clock.fill(ns))
+            _send(self.pub_clock, self.cdr_clock.fill(ns))
         if step % self.sensor_every == 0:
             reading, saturated = self.sensor.read(s.tcp_position)
-            self.pub_disp.publish(self.cdr_disp.fill(ns, reading.tolist()))
+            _send(self.pub_disp, self.cdr_disp.fill(ns, reading))
             if saturated and self.on_saturated is not None:
                 self.on_saturated()
         if step % self.pose_every == 0:
-            self.pub_pose.publish(self.cdr_pose.fill(
+            _send(self.pub_pose, self.cdr_pose.fill(
                 ns, s.tcp_position.tolist() + s.tcp_orientation.tolist()))
-            self.pub_wrench.publish(self.cdr_wrench.fill(
+            _send(self.pub_wrench, self.cdr_wrench.fill(
                 ns, s.force.tolist() + s.torque.tolist()))
 
     def _publish_messages(self, s: Snapshot) -> None:

@@ -90,6 +90,69 @@ def parse_joint_command(names, positions, velocities, joint_names, locked, lower
     return cmd
 
 
+class CommandParser:
+    """``parse_joint_command`` for one robot, with the per-names work cached (same results).
+
+    The 1 kHz command stream repeats the same names: their indices, limits and "is any of them
+    locked" are looked up once per distinct names tuple (and again when the locks change), so
+    a valid command costs a length check and one comparison per joint (NaN and inf fail the
+    range comparisons). Anything else (unknown/repeated names, wrong lengths, values beyond the
+    limits, entries for locked joints) goes through ``parse_joint_command`` itself, so every
+    reason and warning is exactly the same. ``parse`` returns (index, position, velocity,
+    warnings): the accepted joints' indices and their position [rad] / velocity [rad/s] (a
+    tuple of zeros when the command gave none).
+    """
+
+    def __init__(self, joint_names, lower, upper, velocity_limit):
+        self.joint_names = list(joint_names)
+        self.lower = np.asarray(lower, dtype=float)
+        self.upper = np.asarray(upper, dtype=float)
+        self.velocity_limit = np.asarray(velocity_limit, dtype=float)
+        self._cache: dict[tuple, tuple | None] = {}
+        self._locked_key = b""
+
+    def _entry(self, names: tuple, locked: np.ndarray):
+        key = locked.tobytes()
+        if key != self._locked_key:
+            self._cache.clear()
+            self._locked_key = key
+        entry = self._cache.get(names, False)
+        if entry is False:
+            entry = None
+            if names and len(set(names)) == len(names) and all(
+                    n in self.joint_names for n in names):
+                index = tuple(self.joint_names.index(n) for n in names)
+                if not any(locked[i] for i in index):
+                    entry = (index, tuple(float(self.lower[i]) for i in index),
+                             tuple(float(self.upper[i]) for i in index),
+                             tuple(float(self.velocity_limit[i]) for i in index),
+                             (0.0,) * len(index))
+            if len(self._cache) > 64:
+                self._cache.clear()
+            self._cache[names] = entry
+        return entry
+
+    def parse(self, names, positions, velocities, locked):
+        """(index, position, velocity, warnings) of an accepted command, else InputRejected."""
+        names = tuple(names)
+        entry = self._entry(names, locked)
+        if entry is not None:
+            index, low, up, vmax, zeros = entry
+            n = len(index)
+            if len(positions) == n and all(lo <= p <= hi for p, lo, hi in
+                                           zip(positions, low, up)):
+                if not velocities:
+                    return index, tuple(positions), zeros, []
+                if len(velocities) == n and all(-v_max <= v <= v_max for v, v_max in
+                                                zip(velocities, vmax)):
+                    return index, tuple(positions), tuple(velocities), []
+        cmd = parse_joint_command(names, positions, velocities, self.joint_names, locked,
+                                  self.lower, self.upper, self.velocity_limit)
+        index = tuple(cmd.positions)
+        return (index, tuple(cmd.positions[i] for i in index),
+                tuple(cmd.velocities.get(i, 0.0) for i in index), cmd.warnings)
+
+
 def parse_wrench(frame_id: str, force, torque, max_force: float, max_torque: float):
     """Validate a tool wrench: returns (frame, force (3,) N, torque (3,) N m).
 

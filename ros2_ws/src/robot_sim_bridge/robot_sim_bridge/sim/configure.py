@@ -35,6 +35,7 @@ def apply_runtime(loop: SimLoop, values: Values) -> None:
     loop.lockstep = bool(values.lockstep)
     loop.lockstep_timeout = float(values.lockstep_timeout)
     loop.command_timeout = float(values.command_timeout)
+    loop.stamps.max_age = loop.command_timeout       # stale commands: older than that (issue 13)
     loop.sim.lock_speed = float(values.lock_speed)
     loop.sim.gravity_compensation = bool(values.gravity_compensation)
     loop.sensor.configure(values.sensor_resolution, values.sensor_range,

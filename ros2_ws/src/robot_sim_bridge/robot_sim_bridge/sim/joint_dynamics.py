@@ -28,9 +28,25 @@ where tau0 is the torque at the predicted state and g the implicit gain (see ``s
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
+
+try:  # numpy's own LAPACK gufunc behind np.linalg.solve, without its ~3 us of wrapper per call
+    from numpy.linalg._umath_linalg import solve1 as _solve1
+except ImportError:  # pragma: no cover - another numpy layout
+    _solve1 = None
+
+
+def solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """x with a x = b (a (m, m), b (m,), float64): ``np.linalg.solve``, the same result; a
+    singular ``a`` (non-finite x from the bare gufunc) raises LinAlgError as it does."""
+    if _solve1 is not None:
+        x = _solve1(a, b)
+        if math.isfinite(x.sum()):
+            return x
+    return np.linalg.solve(a, b)
 
 
 @dataclass
@@ -95,7 +111,8 @@ def _friction_torques(lhs: np.ndarray, v_free: np.ndarray, friction: np.ndarray,
 
 
 def step_torques(M, h, tau_g, tau_ext, q, qd, q_cmd, qd_cmd, params: JointParams,
-                 locked: np.ndarray, a_lock: np.ndarray, dt: float, split=None):
+                 locked: np.ndarray, a_lock: np.ndarray, dt: float, split=None,
+                 plain: bool | None = None):
     """Joint torques (N m) for one step of length ``dt`` (s), and the accelerations they give.
 
     M (n, n) kg m^2, h (n,) and tau_g (n,) N m, tau_ext (n,) N m (J^T of the tool wrench),
@@ -108,6 +125,8 @@ def step_torques(M, h, tau_g, tau_ext, q, qd, q_cmd, qd_cmd, params: JointParams
       g    = k [|delta| > b/2] dt^2 + d dt                       (N m s^2/rad)
     so that tau = tau0 - g a + tau_f is the spring/damper torque at the end of the step plus
     the Coulomb friction tau_f of ``_friction_torques`` (stick exactly when it can).
+    ``plain``: no backlash and no friction (None: found from ``params``); the step then skips
+    their terms (same equations, fewer numpy calls: this runs every physics step).
     Returns (tau, a), both (n,).
     """
     if split is None:
@@ -115,6 +134,10 @@ def step_torques(M, h, tau_g, tau_ext, q, qd, q_cmd, qd_cmd, params: JointParams
         split = (np.flatnonzero(~locked), np.flatnonzero(locked))
     act, lck = split
     p = params
+    if plain is None:
+        plain = not (p.backlash.any() or p.friction.any())
+    if plain and act.size:
+        return _plain_step(M, h, tau_g, tau_ext, q, qd, q_cmd, qd_cmd, p, act, lck, a_lock, dt)
     delta = q_cmd - (q + dt * qd)
     gain = p.damping * dt
     if p.backlash.any():
@@ -141,6 +164,33 @@ def step_torques(M, h, tau_g, tau_ext, q, qd, q_cmd, qd_cmd, params: JointParams
             tau_act = tau0[act] - gain[act] * a_act + tau_f
         a[act] = a_act
         tau[act] = tau_act
+    if lck.size:
+        tau[lck] = M[lck] @ a + h[lck] - tau_ext[lck]
+    return tau, a
+
+
+def _plain_step(M, h, tau_g, tau_ext, q, qd, q_cmd, qd_cmd, p: JointParams, act, lck, a_lock,
+                dt: float):
+    """``step_torques`` without backlash and friction, at least one active joint: with
+    tau0 = tau_g + k (q_cmd - (q + dt qd)) + d (qd_cmd - qd) and g = d dt + k dt^2,
+        (M_AA + diag(g_A)) a_A = (tau0 + tau_ext - h)_A - M_AL a_L,   tau_A = tau0_A - g_A a_A,
+        tau_L = M_L. a + h_L - tau_ext_L."""
+    k, d = p.stiffness, p.damping
+    tau0 = tau_g + k * (q_cmd - (q + dt * qd)) + d * (qd_cmd - qd)
+    gain = d * dt + k * (dt * dt)
+    g_a = gain[act]
+    lhs = M[act[:, None], act]
+    lhs.flat[::act.size + 1] += g_a
+    rhs = (tau0 + tau_ext - h)[act]
+    a = np.empty(q.shape)
+    if lck.size:
+        a_l = a_lock[lck]
+        rhs -= M[act[:, None], lck] @ a_l
+        a[lck] = a_l
+    a_act = solve(lhs, rhs)
+    a[act] = a_act
+    tau = np.empty(q.shape)
+    tau[act] = tau0[act] - g_a * a_act
     if lck.size:
         tau[lck] = M[lck] @ a + h[lck] - tau_ext[lck]
     return tau, a

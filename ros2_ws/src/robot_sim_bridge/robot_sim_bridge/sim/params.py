@@ -135,7 +135,8 @@ def bridge_schema(robot: str = DEFAULT_ROBOT) -> Schema:
               check=_per_joint("joint_backlash", joints)),
         Param("command_timeout", 0.1, "no accepted command for this long (sim time): hold "
               "the last positions, qd_cmd = 0, report holding (bridge_status) until the next "
-              "accepted command", "s", low=0.0),
+              "accepted command; a stamped command older than this (the bridge's clock) is "
+              "refused as stale", "s", low=0.0),
         Param("max_force", 1000.0, "largest accepted |external force| (> 0)", "N",
               check=_positive("max_force")),
         Param("max_torque", 200.0, "largest accepted |external torque| (> 0)", "N*m",

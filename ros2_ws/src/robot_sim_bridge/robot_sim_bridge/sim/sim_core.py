@@ -50,6 +50,10 @@ class SimCore:
                                      forces=[0.0] * self.n, physicsClientId=c)
         n = self.n
         self.params = JointParams.create(np.zeros(n), np.zeros(n))
+        self._plain_of, self._plain_flag = None, True
+        self._zeros = [0.0] * n                  # per-step constants of step()
+        self._zero_n = np.zeros(n)
+        self._origin = [0.0, 0.0, 0.0]
         self.locked = np.zeros(n, dtype=bool)
         self._split_key, self._split = None, None
         self.lock_target = np.zeros(n)
@@ -99,6 +103,7 @@ class SimCore:
         set-points move at SERVO_SPEED_FRACTION of them."""
         self.velocity_limit = np.asarray(velocity_limit, dtype=float).copy()
         self.servo_speed = SERVO_SPEED_FRACTION * self.velocity_limit
+        self._servo_room = self.servo_speed * self.dt     # rad per step
 
     def mass_matrix(self, q=None) -> np.ndarray:
         """Joint-space mass matrix M(q) (kg m^2), (n, n); at the current q by default."""
@@ -131,8 +136,10 @@ class SimCore:
 
     def _read_state(self) -> None:
         states = pb.getJointStates(self.body, self.indices, physicsClientId=self.client)
-        self.q = np.array([s[0] for s in states])
-        self.qd = np.array([s[1] for s in states])
+        self._q_list = [s[0] for s in states]
+        self._qd_list = [s[1] for s in states]
+        self.q = np.array(self._q_list)
+        self.qd = np.array(self._qd_list)
         link = pb.getLinkState(self.body, self.tool_index, computeForwardKinematics=True,
                                physicsClientId=self.client)
         # index 0/1: centre of mass pose (double precision); the tcp link's COM is its origin.
@@ -185,52 +192,68 @@ class SimCore:
         self.qd_cmd[index] = 0.0
 
     # --- physics ----------------------------------------------------------------------------
+    def _plain(self) -> bool:
+        """No backlash and no friction in ``params`` (looked up once per JointParams object:
+        replace the params, as ``set_params`` callers do, to change those two)."""
+        p = self.params
+        if self._plain_of is not p:
+            self._plain_of = p
+            self._plain_flag = not (p.backlash.any() or p.friction.any())
+        return self._plain_flag
+
     def step(self) -> None:
         """Advance the simulation by ``dt``."""
         if self.before_step is not None:
             self.before_step(self)
-        c, q, qd, n = self.client, self.q, self.qd, self.n
-        zeros = [0.0] * n
-        q_list = q.tolist()
-        M = np.array(pb.calculateMassMatrix(self.body, q_list, physicsClientId=c))
-        tau_g = np.array(pb.calculateInverseDynamics(self.body, q_list, zeros, zeros,
+        c, body, q, qd, n, dt = self.client, self.body, self.q, self.qd, self.n, self.dt
+        zeros = self._zeros
+        q_list, qd_list = self._q_list, self._qd_list
+        M = np.array(pb.calculateMassMatrix(body, q_list, physicsClientId=c))
+        tau_g = np.array(pb.calculateInverseDynamics(body, q_list, zeros, zeros,
                                                      physicsClientId=c))
-        h = np.array(pb.calculateInverseDynamics(self.body, q_list, qd.tolist(), zeros,
-                                                 physicsClientId=c)) if qd.any() else tau_g
+        h = np.array(pb.calculateInverseDynamics(body, q_list, qd_list, zeros,
+                                                 physicsClientId=c)) if any(qd_list) else tau_g
         force, torque = self.applied_wrench()
         torque_list = torque.tolist()
         loaded = any(force.tolist()) or any(torque_list)
-        tau_ext = np.zeros(n)
         if loaded:
-            jv, jw = pb.calculateJacobian(self.body, self.tool_index, [0.0, 0.0, 0.0], q_list,
-                                          zeros, zeros, physicsClientId=c)
-            tau_ext = np.array(jv).T @ force + np.array(jw).T @ torque
-        key = self.locked.tobytes()
+            jv, jw = pb.calculateJacobian(body, self.tool_index, self._origin, q_list, zeros,
+                                          zeros, physicsClientId=c)
+            tau_ext = force @ np.array(jv)
+            if any(torque_list):
+                tau_ext = tau_ext + torque @ np.array(jw)
+        else:
+            tau_ext = self._zero_n
+        locked = self.locked
+        key = locked.tobytes()
         if key != self._split_key:
             self._split_key = key
-            self._split = (np.flatnonzero(~self.locked), np.flatnonzero(self.locked))
+            self._split = (np.flatnonzero(~locked), np.flatnonzero(locked))
         # rate limits: minimum(maximum(x, -room), room) is np.clip(x, -room, room), 2x cheaper
-        room = self.servo_speed * self.dt
+        room = self._servo_room
         self.q_servo += np.minimum(np.maximum(self.q_cmd - self.q_servo, -room), room)
         if self._split[1].size:
-            room = self.lock_speed * self.dt
+            room = self.lock_speed * dt
             self.lock_setpoint += np.minimum(np.maximum(self.lock_target - self.lock_setpoint,
                                                         -room), room)
-        a_lock = lock_acceleration(q, qd, self.lock_setpoint, self.dt)
-        comp = tau_g if self.gravity_compensation else np.zeros(n)
+            a_lock = lock_acceleration(q, qd, self.lock_setpoint, dt)
+        else:
+            a_lock = self._zero_n
+        comp = tau_g if self.gravity_compensation else self._zero_n
         self.tau, _ = step_torques(M, h, comp, tau_ext, q, qd, self.q_servo, self.qd_cmd,
-                                   self.params, self.locked, a_lock, self.dt, self._split)
-        pb.setJointMotorControlArray(self.body, self.indices, pb.TORQUE_CONTROL,
+                                   self.params, locked, a_lock, dt, self._split,
+                                   plain=self._plain())
+        pb.setJointMotorControlArray(body, self.indices, pb.TORQUE_CONTROL,
                                      forces=self.tau.tolist(), physicsClientId=c)
         if loaded:
-            pb.applyExternalForce(self.body, self.tool_index, force.tolist(),
+            pb.applyExternalForce(body, self.tool_index, force.tolist(),
                                   self.tcp_position.tolist(), pb.WORLD_FRAME, physicsClientId=c)
             if any(torque_list):
-                pb.applyExternalTorque(self.body, self.tool_index, torque.tolist(),
-                                       pb.WORLD_FRAME, physicsClientId=c)
+                pb.applyExternalTorque(body, self.tool_index, torque_list, pb.WORLD_FRAME,
+                                       physicsClientId=c)
         pb.stepSimulation(physicsClientId=c)
         self.steps += 1
-        self.time = self.steps * self.dt
+        self.time = self.steps * dt
         self._read_state()
 
     def close(self) -> None:

@@ -4,14 +4,18 @@
 ``SimLoop.run`` is the body of the loop thread. Every cycle, for sim time t:
   1. snapshot the state at t and hand it to ``publish`` (the node's pre-built messages);
   2. ``poll(0)``: take every input queued since the last cycle (the node's WaitSet drain,
-     which calls ``submit_command`` / ``answer_rejected``); bounded work per cycle;
+     which calls ``submit`` / ``answer_rejected``); bounded work per cycle;
   3. in lock-step mode, until the command stamped t has arrived, ``poll(remaining)`` (or, with
-     no ``poll``, wait on the gate for another thread's ``submit_command``), at most
-     ``lockstep_timeout`` wall seconds; an expired wait is counted (``gate.timeouts``);
+     no ``poll``, wait on the gate for another thread's ``submit``), at most
+     ``lockstep_timeout`` wall seconds; an expired wait is counted (``gate.timeouts``); step 2
+     is then skipped (the first ``poll(remaining)`` drains the queue before it blocks);
   4. apply the command time-out (no accepted command for ``command_timeout`` sim seconds:
      hold the last positions, zero commanded velocity, ``holding`` = True until the next
      accepted command) and step the physics from t to t + dt;
-  5. wait for the next deadline of the ``Pacer`` (real_time_factor).
+  5. wait for the next deadline of the ``Pacer`` (real_time_factor); lock-stepped at
+     real_time_factor 0 there is none (the loop already gave up the GIL waiting in step 3).
+``stamps`` (``CommandStamps``) holds the order/age rules of stamped commands (issue 13); the
+node calls ``stamps.admit`` before ``submit``.
 Everything that touches the simulation holds ``mutex`` (services, commands, the step).
 Units: s (sim and wall), ns (stamps), rad, rad/s.
 """
@@ -25,6 +29,7 @@ from typing import Callable
 
 import numpy as np
 
+from .command_stamps import CommandStamps
 from .commands import JointCommand
 from .laser_sensor import LaserSensorPair
 from .pacing import LockstepGate, Pacer, reduce_timer_slack
@@ -68,6 +73,7 @@ class SimLoop:
         self.start_ready: Callable[[], bool] | None = None
         self.on_start_wait: Callable[[], None] | None = None
         self.command_timeout = 0.1
+        self.stamps = CommandStamps(self.command_timeout)
         self.dt_ns = int(round(sim.dt * 1e9))
         self._last_command_step = 0
         #: no accepted command for command_timeout: the last positions are held
@@ -102,13 +108,21 @@ class SimLoop:
 
     def submit_command(self, cmd: JointCommand, stamp_ns: int | None = None) -> None:
         """Apply an accepted joint command from the next step on; answer the lock-step gate."""
+        index = tuple(cmd.positions)
+        self.submit(index, [cmd.positions[i] for i in index],
+                    [cmd.velocities.get(i, 0.0) for i in index], stamp_ns)
+
+    def submit(self, index, position, velocity, stamp_ns: int | None = None) -> None:
+        """``submit_command`` of arrays: joints ``index`` get position [rad] and velocity
+        [rad/s] (the others keep theirs) from the next step on; answer the lock-step gate."""
         with self.mutex:
-            q_cmd, qd_cmd = self.sim.q_cmd.copy(), self.sim.qd_cmd.copy()
-            for i, v in cmd.positions.items():
-                q_cmd[i] = v
-                qd_cmd[i] = cmd.velocities.get(i, 0.0)
-            self.sim.set_command(q_cmd, qd_cmd)
-            self.mark_command()
+            sim = self.sim
+            q_cmd, qd_cmd = sim.q_cmd.copy(), sim.qd_cmd.copy()
+            if index:
+                q_cmd[list(index)] = position
+                qd_cmd[list(index)] = velocity
+            sim.q_cmd, sim.qd_cmd = q_cmd, qd_cmd     # new arrays: SimCore.set_command's copy
+            self._last_command_step = sim.steps       # mark_command
             self.commands_accepted += 1
             self.holding = False
         if stamp_ns is not None:
@@ -157,20 +171,23 @@ class SimLoop:
         """The loop thread: until ``stop()``."""
         reduce_timer_slack()
         self._wait_to_start()
+        pacer, times, clock = self.pacer, self.publish_times, time.perf_counter
         while not self._stop.is_set():
             snap = self.snapshot()
-            if self.lockstep:
+            lockstep = self.lockstep
+            if lockstep:
                 self.gate.expect(snap.stamp_ns)
-            self.publish_times.append(time.perf_counter())
+            times.append(clock())
             self.publish(snap)
-            if self.poll is not None:
+            if lockstep:
+                self._wait_for_answer()          # drains the queue first, then blocks
+            elif self.poll is not None:
                 self.poll(0.0)
-            if self.lockstep:
-                self._wait_for_answer()
             if self._stop.is_set():
                 break
             self.step_once()
-            self.pacer.wait()
+            if not (lockstep and pacer.rtf <= 0.0):
+                pacer.wait()
 
     def start(self) -> None:
         self._thread = threading.Thread(target=self.run, name="sim_loop", daemon=True)

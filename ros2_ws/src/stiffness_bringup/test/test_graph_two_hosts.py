@@ -307,6 +307,10 @@ def test_command_stream_crosses_the_link_and_survives_an_outage(two_hosts, tmp_p
           f"controller noticed reached the bridge when it came back (reliable repair), up to "
           f"{max((np.abs(np.subtract(c[2], q_before)).max() for c in late), default=0) * 1e3:.2f}"
           f" mrad from the last command before the outage")
+    if late:   # repaired by the reliable writer after the outage: the bridge refuses them by stamp
+        refused = bridge_log.count("stale command refused")
+        print(f"[two hosts] bridge log: {refused} 'stale command refused' burst line(s)")
+        assert refused >= 1, bridge_log[-2000:]
     holding = [s for s in rec_a["bridge_status"] if t_call < s[0] < t_up + 0.5
                and s[1].get("holding") == "true"]
     assert holding, "the bridge did not report holding during the outage"

@@ -117,7 +117,9 @@ class NullspaceController(Node):
         # recorder draining in batches) must not lose commands the writer's history dropped
         cmd_qos = QoSProfile(depth=LOCKSTEP_DEPTH, reliability=ReliabilityPolicy.RELIABLE)
         self.cmd_pub = self.create_publisher(JointState, "joint_commands", cmd_qos)
-        self.state_pub = self.create_publisher(ControllerState, "controller_state", 10)
+        # the same for controller_state (100 Hz: 10 s of history): the 10-deep writer let a
+        # delayed reliable reader (the identifier, in the 10-min soak) lose 28 states
+        self.state_pub = self.create_publisher(ControllerState, "controller_state", cmd_qos)
         self.diag_pub = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self._cmd = JointState()                 # pre-built: only stamp and arrays change
         self._cmd.name = list(self.rt.active)

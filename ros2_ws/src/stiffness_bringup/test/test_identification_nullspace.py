@@ -106,7 +106,15 @@ def test_online_rls_follows_compliance_model_during_nullspace_motion(tmp_path):
         assert stop.success, stop.message
         c.wait_sim(c.now() + 0.2)
     print(f"\n[online] {start.message}\n[online] {stop.message}")
-    t, k_est, k_mod = _online_series(list(estimates), t0)
+    t_all, k_all, m_all = _online_series(list(estimates), t0)
+    # judged over the run the test asked for, [t0, t0 + run] of robot time: a loaded client
+    # calls online/stop late and the arm moves on meanwhile (printed, not judged)
+    inside = t_all <= run
+    beyond = [relative_error(k, m) for k, m in zip(k_all[~inside], m_all[~inside])
+              if np.isfinite(k[0, 0])]
+    print(f"[online] {len(beyond)} estimates after t0 + {run:g} s (stop called late), max error "
+          f"{max(beyond, default=0.0) * 100:.1f} %")
+    t, k_est, k_mod = t_all[inside], k_all[inside], m_all[inside]
     assert t.size > 50
     valid = np.isfinite(k_est[:, 0, 0])
     err = np.array([relative_error(k, m) if np.isfinite(k[0, 0]) else np.inf

@@ -1,6 +1,12 @@
 """The analysis of a synthetic P1 CASE#1 run (stiffness_identification.analysis.synthetic_run) replayed
 through bag_play and re-recorded by bag_recorder equals the analysis of the original bag (starts node
-processes; the direct-bag tests are stiffness_identification/test/test_bag_analysis.py)."""
+processes; the direct-bag tests are stiffness_identification/test/test_bag_analysis.py).
+
+The 9 s run is played at 3x its recorded rate (PLAY_RATE): the analysis reads robot time from the
+header stamps (bag_data's time base), never the recorder's receive times, so the re-recorded bag
+must give the same analysis at any rate as long as no message is lost (asserted: equal counts).
+Recorder and player start at once (DDS discovery is quickest among participants that appear
+together); the player waits for the recorder's subscriptions before it plays."""
 from __future__ import annotations
 
 import signal
@@ -13,6 +19,9 @@ from stiffness_identification.analysis.bag_report import analyze
 from stiffness_identification.analysis.synthetic_run import TYPES, SyntheticRun
 from stiffness_identification.bags import bag_reader
 
+#: bag_play's rate factor: 9 s of synthetic run in 3 s of wall time
+PLAY_RATE = 3.0
+
 
 @pytest.mark.ros
 def test_replayed_and_rerecorded_run_gives_the_same_analysis(tmp_path):
@@ -21,11 +30,13 @@ def test_replayed_and_rerecorded_run_gives_the_same_analysis(tmp_path):
     source = run.write_bag(tmp_path / "source")
     recorded = tmp_path / "recorded"
     with quiet_graph(tmp_path / "logs") as graph:
+        # both at once (discovered together); the player waits for the recorder's subscriptions
         rec = graph.start_node("stiffness_identification", "bag_recorder",
-                               params={"output": str(recorded), "topics": list(TYPES)},
-                               ready="recording to")
+                               params={"output": str(recorded), "topics": list(TYPES)})
         player = graph.start_node("stiffness_identification", "bag_play",
-                                  params={"bag": str(source), "wait_for_subscribers": True})
+                                  params={"bag": str(source), "wait_for_subscribers": True,
+                                          "wait_timeout": 60.0, "rate": PLAY_RATE})
+        rec.wait_for("recording to", timeout=60)
         assert player.proc.wait(timeout=90) == 0, player.log_tail()
         rec.send_signal(signal.SIGINT)
         assert rec.proc.wait(timeout=30) == 0, rec.log_tail()

@@ -7,8 +7,27 @@ column run (column/start, 74 N along x, column/stop). The bag is analysed by
 scripts/analyze_bag.py, whose identification must agree with the live identifier's.
 
 Replay: bag_play republishes the bridge's topics and /clock from the bag into a new graph with
-only a stiffness_identifier; the same identify request, made at the same sim time, must give
-the same estimate. Set BAG_REAL_RUN_OUT=<folder> to keep the bag and the report.
+only a stiffness_identifier; the same identify request, made at the same sim time (REQUEST_LEAD
+s of robot time early, see below), must give the same estimate. Set BAG_REAL_RUN_OUT=<folder>
+to keep the bag and the report.
+
+The replayed identifier applies nothing: each of its ``apply(F)`` returns the first recorded
+applied_wrench report of F stamped after it asked, so its plateaus are the live ones only if it
+asks for each force no later than the live identifier did. Its service latency (0.1-0.7 s of
+robot time measured under load, seconds while another process hogs the cores; the bag plays on
+in real time meanwhile) would make it late, so the request goes out REQUEST_LEAD s early (t_call
+is ~1.3 s of robot time: the replay asks ~0.3 s into the bag): the zero-force
+reading then comes from the still arm (null-space motion is off from the start), and every
+loaded plateau is the recorded one.
+
+Short in wall time: the four nodes start at once and the test's clients are made while their
+graph's processes start up (DDS discovery is quick among participants that appear together; one
+joining a settled graph waited ~1.5 s on average here: FastDDS's participant announcement
+period). The bridge's first step waits for the controller's commands and for four joint_states
+subscribers (recorder, identifier, controller and the test's start gate, opened once the
+controller is off): nothing is missed, nothing moves early. MOTION s of null-space motion under
+the column force (the analysis leaves out a column's first 1 s: 2 s of it are analysed); every
+node gets Ctrl-C at once.
 """
 from __future__ import annotations
 
@@ -35,6 +54,14 @@ REPLAYED = ["/clock", "/joint_states", "/tcp_displacement", "/applied_wrench",
             "/controller_state"]
 #: What the analysis and the replay need (recording all 1 kHz streams loads the 2 cores more).
 RECORDED = REPLAYED + ["/stiffness_estimate", "/external_wrench", "/stiffness_markers"]
+#: robot s of null-space motion under the column force (the analysis skips its first 1 s)
+MOTION = 3.0
+#: robot s before t_call at which the replayed identify is asked for (module docstring)
+REQUEST_LEAD = 1.0
+#: robot s of the bag played before the replayed identify at the earliest
+REPLAY_DATA = 0.25
+#: a recorded topic nothing in the replay graph but its client subscribes (its start gate)
+REPLAY_GATE = "/stiffness_markers"
 
 
 def _identify_request():
@@ -43,30 +70,44 @@ def _identify_request():
                             average_time=0.3)
 
 
-def _start_identifier(graph):
+def _start_identifier(graph, ready=True):
     return graph.start_node("stiffness_identification", "stiffness_identifier",
-                            params_file=CONFIG, params=IDENT, ready="stiffness_identifier ready",
-                            timeout=60)
+                            params_file=CONFIG, params=IDENT,
+                            ready="stiffness_identifier ready" if ready else None, timeout=60)
 
 
 def _record_real_run(tmp_path: Path, bag: Path) -> tuple[object, float, object]:
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from sensor_msgs.msg import JointState
     from std_srvs.srv import SetBool, Trigger
     from stiffness_msgs.srv import Identify
     with quiet_graph(tmp_path / "logs") as graph:
+        # all four at once (DDS discovery is quickest among participants that appear together);
+        # the lock-stepped bridge's first step waits for the controller's joint_commands and
+        # four joint_states subscribers: recorder, identifier, controller and this test's start
+        # gate, opened once the controller is switched off (no self-motion before the static
+        # identification)
         rec = graph.start_node("stiffness_identification", "bag_recorder", name="recorder",
-                               params={"output": str(bag), "topics": RECORDED},
-                               ready="recording to")
-        graph.start_node("robot_sim_bridge", "sim_bridge",
-                         params={**BRIDGE, "lockstep": True, "lockstep_timeout": 0.5},
-                         ready="sim_bridge ready", timeout=60)
-        _start_identifier(graph)
-        graph.start_node("nullspace_stiffness_controller", "nullspace_controller",
-                         params_file=f"{share('nullspace_stiffness_controller')}/config/"
-                                     "sia10f_planar.yaml",
-                         params={"use_sim_time": True}, ready="nullspace_controller ready",
-                         timeout=60)
-        with client_node(graph, "real_run_client") as node:
+                               params={"output": str(bag), "topics": RECORDED})
+        ident = _start_identifier(graph, ready=False)
+        ctl = graph.start_node("nullspace_stiffness_controller", "nullspace_controller",
+                               params_file=f"{share('nullspace_stiffness_controller')}/config/"
+                                           "sia10f_planar.yaml",
+                               params={"use_sim_time": True})
+        bridge = graph.start_node("robot_sim_bridge", "sim_bridge",
+                                  params={**BRIDGE, "lockstep": True, "lockstep_timeout": 0.5,
+                                          "lockstep_start_subscribers": 4})
+        with client_node(graph, "real_run_client") as node:    # discovered with the nodes
+            for proc, ready in ((rec, "recording to"), (ident, "stiffness_identifier ready"),
+                                (ctl, "nullspace_controller ready"),
+                                (bridge, "sim_bridge ready")):
+                proc.wait_for(ready, timeout=60)
             assert node.call(SetBool, "enable", SetBool.Request(data=False)).success
+            gate = node.node.create_subscription(
+                JointState, "joint_states", lambda _m: None,
+                QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT))
+            node.wait_sim(0.001)                          # the robot has started
+            node.node.destroy_subscription(gate)
             node.wait_sim(node.now() + 1.0)
             t_call = node.now()
             static = node.call(Identify, "identify", _identify_request())
@@ -74,23 +115,33 @@ def _record_real_run(tmp_path: Path, bag: Path) -> tuple[object, float, object]:
             assert node.call(SetBool, "enable", SetBool.Request(data=True)).success
             start = node.call(Trigger, "column/start", Trigger.Request())
             assert start.success, start.message
-            node.wait_sim(node.now() + 5.0)
+            node.wait_sim(node.now() + MOTION)
             column = node.call(Trigger, "column/stop", Trigger.Request())
             node.wait_sim(node.now() + 0.5)
-        rec.send_signal(signal.SIGINT)
+        for proc in (bridge, ident, ctl, rec):      # Ctrl-C to all at once
+            proc.send_signal(signal.SIGINT)
         assert rec.proc.wait(timeout=60) == 0, rec.log_tail()
     return static.estimate, t_call, column
 
 
 def _replay_identify(tmp_path: Path, bag: Path, t_call: float):
     from stiffness_msgs.srv import Identify
+    from visualization_msgs.msg import MarkerArray
     with quiet_graph(tmp_path / "replay_logs") as graph:
-        _start_identifier(graph)
-        with client_node(graph, "replay_client", bridge=False) as node:
+        ident = _start_identifier(graph, ready=False)
+        with client_node(graph, "replay_client", bridge=False) as node:   # with the identifier
+            ident.wait_for("stiffness_identifier ready", timeout=60)
+            # the player's start gate for this client: the player waits for a subscriber of
+            # every topic it plays, and only the client listens to REPLAY_GATE, so the
+            # client's clock follows the bag from its start (a client that matched the
+            # player's /clock late saw the clock first 2.5 s into the bag: its "early"
+            # request came late)
+            node.subscribe(REPLAY_GATE, MarkerArray, 1, record=False, polled=True)
             graph.start_node("stiffness_identification", "bag_play",
-                             params={"bag": str(bag), "topics": REPLAYED,
+                             params={"bag": str(bag), "topics": REPLAYED + [REPLAY_GATE],
                                      "wait_for_subscribers": True})
-            node.wait_sim(t_call, timeout=120)
+            # early, but after some data (an identify with empty buffers is refused)
+            node.wait_sim(max(t_call - REQUEST_LEAD, REPLAY_DATA), timeout=120)
             return node.call(Identify, "identify", _identify_request()).estimate
 
 
@@ -125,9 +176,11 @@ def test_real_run_is_analysed_and_replay_gives_the_same_estimate(tmp_path):
     assert report["counts"].get("/stiffness_markers", 0) > 0, report["counts"]
     assert report["controller"]["recomputed_max_relative_difference"] < 0.01
     assert {"joint_paths.png", "stiffness_objective.png", "ellipses.png"} <= set(report["figures"])
+    assert report.get("displacement"), report.get("displacement")   # the MOTION s column
     for col in report.get("displacement", []):
         assert col["compliance_rms_m"] < col["paper_rms_m"]
 
+    # after the analysis, not beside it: a starved replayed identifier would ask late
     replayed = _replay_identify(tmp_path, bag, t_call)
     K_replay = matrix(replayed.stiffness)
     print("replayed identifier K_x [N/m]:", np.round(K_replay, 1).tolist())

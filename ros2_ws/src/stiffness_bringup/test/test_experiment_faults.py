@@ -8,7 +8,8 @@ SIGKILL of the identifier 1 s of robot time into the first static identification
 the dead server: the step fails at once naming the dead node; the others are stopped cleanly
 (exit 0), the bag is closed and reads with rosbags and our reader, summary.json and report.md
 name the step, ok is false and the exit code 1. A few seconds of robot time: the run ends at
-that first identification (--no-analysis: the figures are not what is tested here).
+that first identification (--no-analysis: the figures are not what is tested here; --settle
+0.2: the start-up settle before it, shortened).
 """
 import json
 import os
@@ -27,7 +28,8 @@ def killed_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("runs")
     cmd = [sys.executable, str(ROOT / "scripts" / "run_experiment.py"), "--excitation", "none",
            "--duration", "0.5", "--nullspace-speed", "0.4", "--speed", "0", "--out", str(out),
-           "--no-progress", "--short", "--no-analysis", "--inject-fault", FAULT]
+           "--no-progress", "--short", "--settle", "0.2", "--no-analysis", "--inject-fault",
+           FAULT]
     env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=300, env=env)
     runs = sorted(out.glob("*_case1"))

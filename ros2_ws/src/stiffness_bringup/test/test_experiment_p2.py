@@ -4,6 +4,9 @@ The whole graph as separate processes (bridge with the MRR-R1, controller with t
 joint_coupling and the proportional scaling, identifier of the 1-D k_x, recorder), the runner's
 tcp_target ramp 0.153 -> 0.510 m at 0.15 m/s (2.4 s of robot time; the path q(x) under eq 22
 does not depend on the speed), 0.3 s at x_d, and the short identification before and after.
+Lock-step as fast as the machine allows (--speed 0: the ramp's points are published per 10 ms of
+robot time, a late point is approached along the controller's own limited profile, and the
+step counts are read by position) and 0.2 s of start-up settle: ~6 s of robot time.
 """
 import json
 import os
@@ -20,8 +23,8 @@ ROOT = Path(__file__).resolve().parents[4]   # the checkout
 def p2_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("runs")
     cmd = [sys.executable, str(ROOT / "scripts" / "run_experiment.py"), "--case", "p2",
-           "--short", "--ramp-speed", "0.15", "--hold", "0.3", "--out", str(out),
-           "--no-progress"]
+           "--short", "--ramp-speed", "0.15", "--hold", "0.3", "--speed", "0", "--settle", "0.2",
+           "--out", str(out), "--no-progress"]
     env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=900, env=env)
     runs = sorted(out.glob("*_p2"))

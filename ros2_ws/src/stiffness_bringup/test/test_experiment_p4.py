@@ -3,7 +3,12 @@ pose held while the controller steps the swivel angle, k_y identified by the emu
 tracker under 0, 39.2 and 98.1 N at each step, then the move to the global beta*.
 
 ``scripts/run_experiment.py --case p4 --short``: two steps (beta = 80, 90 deg) and beta*
-(21.5 deg), ~20 s of robot time."""
+(21.5 deg), ~11 s of robot time: the moves at --short's null-space speed (0.4 rad/s; faster
+moves drift more than the 0.05 mm check allows: 0.085 mm at 0.8 rad/s), identification windows
+cut to what the mechanism needs (settle 0.15 s after each load: the deflection has settled, the
+identified k_y stays within ~0.6 % of the model; average 0.2 s = 200 tracker samples of
+30 um sigma: ~0.5 % noise on k_y at beta*, against the 3 % check) and 0.2 s before the first
+move."""
 import json
 import os
 import subprocess
@@ -19,7 +24,8 @@ ROOT = Path(__file__).resolve().parents[4]   # the checkout
 def p4_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("runs")
     cmd = [sys.executable, str(ROOT / "scripts" / "run_experiment.py"), "--case", "p4", "--short",
-           "--speed", "0", "--out", str(out)]
+           "--speed", "0", "--settle", "0.15", "--average", "0.2", "--start-settle", "0.2",
+           "--out", str(out)]
     env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=900, env=env)
     runs = sorted(out.glob("*_p4"))

@@ -17,10 +17,15 @@ def short_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("runs")
     # P1's protocol with the null-space speed raised 8x (0.4 rad/s) so that 5 s of robot time
     # cover P1's 40 s path; no force during the motion, so the tool drift is pure self-motion;
-    # --short: the CI protocol (shorter identification settle/average, same steps).
+    # --short: the CI protocol (shorter identification settle/average, same steps), with its
+    # start-up settle cut to 0.2 s (the arm starts at rest: the identification at q_in is the
+    # same) and 0.15 s of settle per excitation (the joint modes settle in ~0.2 s: the halt
+    # identification stays within 0.25 % of the compliance model; the tool drift, measured
+    # from the pose at rest before the motion, is 0.038 mm against 0.036 mm with 0.25 s):
+    # ~9 s of robot time.
     cmd = [sys.executable, str(ROOT / "scripts" / "run_experiment.py"), "--excitation", "none",
            "--duration", "5", "--nullspace-speed", "0.4", "--speed", "0", "--out", str(out),
-           "--no-progress", "--short"]
+           "--no-progress", "--short", "--settle", "0.2", "--identify-settle", "0.15"]
     env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=900, env=env)
     runs = sorted(out.glob("*_case1"))

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import os
 import time
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import Callable, Sequence
 
@@ -84,10 +84,16 @@ def calibrate(opt: CalibrationOptions, out_dir: Path,
                                bridge_joint_stiffness=tuple(true_k.tolist()))
     with ProcessGraph(log_dir=out_dir / "logs") as graph:
         os.environ["ROS_DOMAIN_ID"] = str(graph.domain_id)
-        graphs.start_all(graph, graphs.nodes("calibration", gopt))
+        # both nodes at once and the client while they start up: DDS discovery is quick among
+        # participants that appear together (one joining a settled graph waited ~1.5 s here)
+        specs = graphs.nodes("calibration", gopt)
+        for spec in specs:
+            graphs.start(graph, replace(spec, ready=None))
         client = GraphClient(graph.domain_id, name="joint_stiffness_calibration",
                              use_sim_time=True)
         try:
+            for spec in specs:
+                graph.nodes[spec.name].wait_for(spec.ready, spec.timeout)
             proc = CalibrationProcedure(client, model, cfg.joints, setup.locked, forces,
                                         settle_time=opt.settle_time,
                                         average_time=opt.average_time, progress=progress)

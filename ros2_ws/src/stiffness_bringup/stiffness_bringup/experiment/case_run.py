@@ -1,9 +1,11 @@
 """What every experiment case runner shares (P1's runner.py, p2/p3/p4 run.py).
 
 The command line's parser, the output folder runs/<stamp>_<tag>/ and the exit code (main); the
-graph of stiffness_bringup.graphs started in its order behind the discovery barrier
-(start_graph); the protocol run between that start and the stop of every node with the node
-processes watched (run_graph); summary.json / report.md written and the outcome printed.
+graph of stiffness_bringup.graphs started behind the discovery barrier (start_graph: every
+process at once, the robot gated until the controller is off) with the Fast DDS profile of
+dds_profile (logs/fastdds_profile.xml); the protocol run between that start and the stop of
+every node with the node processes watched (run_graph; stop_graph: the bridge, the others,
+the recorder); summary.json / report.md written and the outcome printed.
 
 Exit codes of main: 0 = the summary says ``ok``, 1 = a check failed or the run raised (its error
 and the node logs' folder on stderr), 130 = interrupted (every node was stopped).
@@ -16,14 +18,18 @@ import argparse
 import datetime
 import json
 import os
+import signal
+import subprocess
 import sys
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Callable
 
 from stiffness_bringup import graphs
 from stiffness_bringup.process_graph import NodeStartError, ProcessGraph
+
+from . import dds_profile
 
 
 def parser(prog: str, doc: str) -> argparse.ArgumentParser:
@@ -63,28 +69,99 @@ def main(run: Callable, args, tag: str, label: str) -> int:
 
 def start_graph(graph: ProcessGraph, opt: graphs.GraphOptions, client_class=None,
                 switch_off: bool = True):
-    """Start graph client_class.GRAPH of graphs.py in its order (client_class: default
-    RunnerClient). The runner's client is made once its CONTROLLER is started and, with
-    switch_off, waits for the nodes so far and switches the controller off (before the robot
-    exists). Returns the client once the whole graph is discovered (its wait_for_nodes)."""
+    """Start graph client_class.GRAPH of graphs.py (client_class: default RunnerClient) and
+    return the runner's client once the whole graph is discovered (its wait_for_nodes).
+
+    The node processes are launched at once and the client is made while they start up (their
+    start-up is mostly Python imports; and DDS discovery is quick among participants that
+    appear together, while one that joins a settled graph waited ~3 s here to match its peers).
+    With ``switch_off`` the robot must not move before the controller is switched off: the
+    lock-stepped bridge's first step waits for one joint_states subscriber more than the
+    graph's listeners (its ``lockstep_start_subscribers``), the client's start gate, which the
+    client opens only once enable(False) has been answered (RunnerClient.open_start_gate) and
+    closes after the first step. A graph whose bridge has no such start condition gets its
+    bridge launched after the switch-off instead (the old order)."""
     if client_class is None:
         from .ros_client import RunnerClient as client_class
 
     os.environ["ROS_DOMAIN_ID"] = str(graph.domain_id)
     os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     print(f"graph on ROS_DOMAIN_ID={graph.domain_id} (loopback only); logs in {graph.log_dir}")
-    client, started = None, []
-    for spec in graphs.nodes(client_class.GRAPH, opt):
-        graphs.start(graph, spec)
-        started.append(spec.name)
-        if client is None and spec.name == client_class.CONTROLLER:
-            client = client_class(graph.domain_id)
-            if switch_off:
-                client.wait_for_nodes(started)
-                client.enable(False)
+    specs = graphs.nodes(client_class.GRAPH, opt)
+    names = [spec.name for spec in specs]
+    switch_off = switch_off and client_class.CONTROLLER in names
+    split = names.index(BRIDGE) if BRIDGE in names else len(specs)
+    gated = switch_off and split < len(specs) and START_GATE in specs[split].params
+    if gated:          # the robot waits for the client's gate: every process starts now
+        bridge = specs[split]
+        specs[split] = replace(bridge, params={**bridge.params,
+                                               START_GATE: int(bridge.params[START_GATE]) + 1})
+        split = len(specs)
+    started = _launch(graph, specs[:split])
+    client = client_class(graph.domain_id)
+    _wait_ready(graph, specs[:split])
+    if switch_off:
+        client.wait_for_nodes([n for n in started if n != BRIDGE])
+        client.enable(False)
+    if gated:
+        client.open_start_gate()
+    started += _launch(graph, specs[split:])
+    _wait_ready(graph, specs[split:])
     client.wait_for_nodes(started)
+    if gated:
+        client.close_start_gate()
     print("graph ready (discovered): " + ", ".join(started))
     return client
+
+
+#: the node that makes the robot
+BRIDGE = "sim_bridge"
+#: the bridge's lock-step start condition (joint_states subscribers before its first step)
+START_GATE = "lockstep_start_subscribers"
+
+
+def _launch(graph: ProcessGraph, specs) -> list[str]:
+    """Start the node processes of ``specs`` without waiting for them; their names."""
+    for spec in specs:
+        graphs.start(graph, replace(spec, ready=None))
+    return [spec.name for spec in specs]
+
+
+def _wait_ready(graph: ProcessGraph, specs) -> None:
+    """Each node's ready line (NodeStartError with its log tail if it exits or times out)."""
+    for spec in specs:
+        if spec.ready:
+            graph.nodes[spec.name].wait_for(spec.ready, spec.timeout)
+
+
+def stop_graph(graph: ProcessGraph, first: str = BRIDGE, last: str = "bag_recorder",
+               timeout: float = 10.0) -> dict[str, int]:
+    """Stop every node with SIGINT (Ctrl-C) in three waves and return the exit code per node:
+    ``first`` (the bridge: the robot stops, nothing feeds the others any more), then all the
+    others at once (the controller's last commands were delivered long before, the identifier
+    shuts down with no input arriving), then ``last`` (the recorder: it finalises the bag once
+    everything it records has stopped). ProcessGraph.stop escalates for a node that did not
+    exit.
+
+    Not everything at once: measured, the recorder then missed the controller's last 13
+    joint_commands (it exited with them in flight) and the identifier once died of SIGSEGV in
+    its shutdown with input still arriving. Not the old one-by-one order either (the waves
+    save one node's exit time). A lock-stepped bridge stopped before its controller takes
+    ~2.3 s to exit here: its loop sits out the wait for the answer to its last joint_states
+    (lockstep_timeout 2 s; the stop flag ends it uncounted)."""
+    names = list(graph.nodes)
+    waves = [[n for n in names if n == first], [n for n in names if n not in (first, last)]]
+    deadline = time.monotonic() + timeout
+    for wave in waves:
+        procs = [graph.nodes[n] for n in wave]
+        for p in procs:
+            p.send_signal(signal.SIGINT)
+        for p in procs:
+            try:
+                p.proc.wait(max(0.0, deadline - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                pass
+    return graph.stop(timeout=timeout)
 
 
 def check_alive(graph: ProcessGraph) -> None:
@@ -115,7 +192,9 @@ def run_graph(out_dir: Path, opt: graphs.GraphOptions, protocol: Callable,
     wall0 = time.monotonic()
     node = None
     died = None
-    with ProcessGraph(log_dir=out_dir / "logs") as graph:
+    # before this process's first participant: Fast DDS reads its profiles once
+    env = dds_profile.ensure(out_dir / "logs")
+    with ProcessGraph(log_dir=out_dir / "logs", extra_env=env) as graph:
         try:
             node = start_graph(graph, opt, **start)
             if hasattr(node, "watch_processes"):
@@ -130,7 +209,7 @@ def run_graph(out_dir: Path, opt: graphs.GraphOptions, protocol: Callable,
         finally:
             if node is not None:
                 node.close()
-        codes = graph.stop()
+        codes = stop_graph(graph)
         logs = {name: p.log() for name, p in graph.nodes.items()}
     return GraphRun(result, codes, logs, time.monotonic() - wall0, died)
 

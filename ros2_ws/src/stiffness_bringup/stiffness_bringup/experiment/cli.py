@@ -3,6 +3,7 @@
     scripts/run_experiment.py [--case 1|2] [--excitation exc1|exc2|rotating|none]
                               [--objective offdiag|stiffness_error] [--speed FACTOR] [--out runs/]
                               [--gui] [--duration S] [--nullspace-speed RAD_PER_S] [--short]
+                              [--settle S] [--identify-settle S] [--identify-average S]
                               [--no-analysis] [--inject-fault kill:NODE@STEP[+S]]
 
 Starts the experiment graph of stiffness_bringup.graphs (sim_bridge at the case's q_in from the
@@ -34,6 +35,10 @@ from . import case_run
 #: the --short protocol's times [s] (robot time): enough for the joint modes (~0.2 s) to settle
 #: and 100 samples at 1 kHz per excitation (noise-free sensors by default)
 SHORT = {"identify_settle": 0.25, "identify_average": 0.1, "settle": 0.5}
+#: the same times without --short [s] (the identifier's settle / average per excitation, the
+#: start-up settle before the first identification: graphs.GraphOptions' and
+#: protocol.ProtocolOptions' defaults)
+DEFAULTS = {"identify_settle": 0.4, "identify_average": 0.3, "settle": 1.0}
 
 
 def parse(argv=None, default_out: Path = Path("runs")):
@@ -61,8 +66,19 @@ def parse(argv=None, default_out: Path = Path("runs")):
                     help="the short CI protocol: the same steps with shorter identification "
                          f"(settle {SHORT['identify_settle']} s, average "
                          f"{SHORT['identify_average']} s per excitation) and start-up settle "
-                         f"({SHORT['settle']} s); with --duration and --nullspace-speed it "
-                         "exercises every mechanism in a few seconds of robot time")
+                         f"({SHORT['settle']} s), each unless given explicitly; with "
+                         "--duration and --nullspace-speed it exercises every mechanism in a "
+                         "few seconds of robot time")
+    ap.add_argument("--settle", type=float, default=None,
+                    help="robot s before the first identification (start-up transients; "
+                         f"default {DEFAULTS['settle']}, --short {SHORT['settle']})")
+    ap.add_argument("--identify-settle", type=float, default=None,
+                    help="robot s after each force change of a static identification before "
+                         f"averaging (default {DEFAULTS['identify_settle']}, --short "
+                         f"{SHORT['identify_settle']})")
+    ap.add_argument("--identify-average", type=float, default=None,
+                    help="robot s of sensor samples averaged per excitation (default "
+                         f"{DEFAULTS['identify_average']}, --short {SHORT['identify_average']})")
     ap.add_argument("--no-progress", action="store_true")
     ap.add_argument("--no-analysis", action="store_true",
                     help="skip the offline analysis of the bag (analysis/ and its figures)")
@@ -76,8 +92,14 @@ def parse(argv=None, default_out: Path = Path("runs")):
                          "identify_crossing, identify_halt); the run must then report the "
                          "failed step and still finalise its bag and summary")
     args = ap.parse_args(argv)
+    base = SHORT if args.short else DEFAULTS
+    for key in DEFAULTS:                      # not given: --short's value or the default
+        if getattr(args, key) is None:
+            setattr(args, key, base[key])
     if args.speed < 0 or args.duration <= 0 or args.nullspace_speed <= 0:
         ap.error("--speed must be >= 0, --duration and --nullspace-speed > 0")
+    if args.settle < 0 or args.identify_settle < 0 or args.identify_average <= 0:
+        ap.error("--settle and --identify-settle must be >= 0, --identify-average > 0")
     args.fault = None
     if args.inject_fault:
         from stiffness_bringup import graphs

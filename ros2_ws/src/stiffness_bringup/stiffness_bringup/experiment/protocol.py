@@ -179,9 +179,13 @@ class Protocol:
         """Null-space motion for up to ``seconds`` of robot time; returns the time moved. Stops
         early at the zero crossing when a pause there is wanted."""
         t0 = self.node.now()
-        self.node.enable(True)
-        self.node.drain()           # the taps are polled: a flag applies to what is read after it
+        # the tool drift's reference is the pose at rest before the motion: recording starts
+        # before the enable (the taps are polled: a flag applies to what is read after the
+        # drain; a first pose read after the enable lay anywhere in the start-up ringing of the
+        # speed ramp, +-0.04 mm at 0.4 rad/s, and the drift measured from it varied with timing)
+        self.node.drain()
         self.node.record_poses = True
+        self.node.enable(True)
 
         def tick(elapsed):
             if self._take_states() and self.opt.pause_at_crossing \

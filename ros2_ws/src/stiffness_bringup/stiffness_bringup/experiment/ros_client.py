@@ -180,6 +180,30 @@ class RunnerClient(GraphClient):
         except GraphTimeout as exc:
             raise RunnerError(str(exc)) from None
 
+    # --- the robot's start gate (case_run.start_graph) ------------------------------------------
+    def open_start_gate(self) -> None:
+        """Subscribe joint_states (best effort, depth 1, never read): the lock-stepped bridge,
+        started with one more ``lockstep_start_subscribers`` than the graph's listeners, takes
+        its first step only once this subscription has matched."""
+        from rclpy.qos import QoSProfile, ReliabilityPolicy
+        from sensor_msgs.msg import JointState
+
+        from stiffness_bringup.testing.graph_client import _NeverExecute
+        self._gate = self.node.create_subscription(
+            JointState, "joint_states", lambda _m: None,
+            QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT),
+            callback_group=_NeverExecute.make())
+
+    def close_start_gate(self, timeout: float = 60.0) -> None:
+        """Once robot time runs (the first step was taken), drop the gate's subscription (no
+        1 kHz joint_states into the runner); RunnerError if the robot does not start."""
+        gate = getattr(self, "_gate", None)
+        if gate is None:
+            return
+        self.wait_until(lambda: self.now() > 0.0, timeout, "the first step of the robot")
+        self.node.destroy_subscription(gate)
+        self._gate = None
+
     # --- calls --------------------------------------------------------------------------------
     def call(self, srv_type, name: str, request, timeout: float = 120.0, attempts: int = 1,
              service_timeout: float | None = 30.0, robot_timeout: float | None = None):

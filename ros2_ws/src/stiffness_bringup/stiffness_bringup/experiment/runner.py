@@ -25,7 +25,7 @@ import numpy as np
 from stiffness_bringup import graphs
 from stiffness_bringup.process_graph import ProcessGraph, cpu_fractions, proc_usage
 
-from . import accounting, case_data, case_run
+from . import accounting, case_data, case_run, dds_profile
 from .faults import FaultInjector
 from .gamma import chatter_free_gamma
 from .protocol import Protocol, ProtocolOptions, StepFailed, identify_timeout
@@ -34,6 +34,7 @@ from .summary import build_comparison, format_table, markdown_table
 
 def run(args, out_dir: Path) -> dict:
     out_dir.mkdir(parents=True, exist_ok=False)
+    dds_profile.ensure(out_dir / "logs")   # before the calibration's participants too
     bag_dir = out_dir / "bag"
     case = case_data.load(args.case)
     calibrated = None
@@ -53,11 +54,12 @@ def run(args, out_dir: Path) -> dict:
                                   args.case, args.objective, args.nullspace_speed))
     popt = ProtocolOptions(excitation=args.excitation, duration=args.duration,
                            pause_at_crossing=not args.no_pause)
-    if getattr(args, "short", False):
-        from .cli import SHORT
-        opt = replace(opt, identify_settle=SHORT["identify_settle"],
-                      identify_average=SHORT["identify_average"])
-        popt = replace(popt, settle=SHORT["settle"])
+    from .cli import DEFAULTS, SHORT
+    times = SHORT if getattr(args, "short", False) else DEFAULTS   # args not from cli.parse
+    times = {k: times[k] if getattr(args, k, None) is None else getattr(args, k) for k in times}
+    opt = replace(opt, identify_settle=times["identify_settle"],
+                  identify_average=times["identify_average"])
+    popt = replace(popt, settle=times["settle"])
     popt = replace(popt, identify_timeout=identify_timeout(opt.identify_settle,
                                                            opt.identify_average))
     model, K_q = case.model, case.K_q if calibrated is None else calibrated.K_q
@@ -95,6 +97,8 @@ def run(args, out_dir: Path) -> dict:
     # a node that died in a step failed that step already (its exit code stays in the summary)
     summary = summarise(args, opt, rec, model, K_q, robot_time, wall, codes, analysis,
                         failed=failed, died=None if failed else done.died)
+    summary.update(settle_s=popt.settle, identify_settle_s=opt.identify_settle,
+                   identify_average_s=opt.identify_average)
     if injector is not None:
         summary["fault_injected"] = injector.describe()
     summary.update(run_figures)

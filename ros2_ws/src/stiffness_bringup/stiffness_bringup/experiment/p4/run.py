@@ -2,7 +2,8 @@
 
     scripts/run_experiment.py --case p4 [--speed 0] [--beta-step DEG] [--beta-range LO HI]
                               [--nullspace-speed RAD_PER_S]
-                              [--settle S] [--average S] [--short] [--out runs/]
+                              [--settle S] [--average S] [--start-settle S] [--short]
+                              [--out runs/]
 
 Starts the experiment graph of stiffness_bringup.graphs for case ``p4`` (bag_recorder;
 nullspace_controller with the 6-D task at the flange and objective swivel_angle; stiffness_identifier
@@ -12,8 +13,9 @@ identification of k_y under 0, 39.2, 98.1 N at each, the move to beta*), stops t
 writes runs/<timestamp>_p4/ with the bag, summary.json, report.md and the figure.
 
 --short is the CI version: two steps (beta = 80, 90 deg) and beta*, null-space speed 0.4 rad/s,
-shorter settle and averaging (0.3 s each); it overrides those options. Defaults: beta step
-10 deg over the accessible arc less 4 deg, [10, 350] deg (35 steps), 0.2 rad/s.
+shorter settle and averaging (0.3 s each); an option given explicitly beside --short keeps its
+value (a test may shorten further). Defaults: beta step 10 deg over the accessible arc less
+4 deg, [10, 350] deg (35 steps), 0.2 rad/s, settle 0.4 s, average 0.5 s.
 """
 from __future__ import annotations
 
@@ -25,6 +27,9 @@ from .. import accounting, case_run
 
 #: the CI protocol: two steps, faster null-space motion [rad/s], shorter identification windows [s]
 SHORT = {"beta_range": (80.0, 90.0), "nullspace_speed": 0.4, "settle": 0.3, "average": 0.3}
+#: without --short (beta_range None: the accessible arc less 4 deg)
+DEFAULTS = {"beta_range": None, "nullspace_speed": 0.2, "settle": 0.4, "average": 0.5,
+            "start_settle": 0.5}
 
 
 def parse(argv=None, default_out: Path = Path("runs")):
@@ -32,17 +37,26 @@ def parse(argv=None, default_out: Path = Path("runs")):
     ap.add_argument("--beta-step", type=float, default=10.0, help="swivel-angle step, deg")
     ap.add_argument("--beta-range", type=float, nargs=2, metavar=("LO", "HI"), default=None,
                     help="first and last step, deg (default: the accessible arc less 4 deg)")
-    ap.add_argument("--nullspace-speed", type=float, default=0.2, help="rad/s")
-    ap.add_argument("--settle", type=float, default=0.4, help="s after each load change")
-    ap.add_argument("--average", type=float, default=0.5, help="s of tracker samples per load")
+    ap.add_argument("--nullspace-speed", type=float, default=None,
+                    help=f"rad/s (default {DEFAULTS['nullspace_speed']}; --short "
+                         f"{SHORT['nullspace_speed']})")
+    ap.add_argument("--settle", type=float, default=None,
+                    help=f"s after each load change (default {DEFAULTS['settle']}; --short "
+                         f"{SHORT['settle']})")
+    ap.add_argument("--average", type=float, default=None,
+                    help=f"s of tracker samples per load (default {DEFAULTS['average']}; "
+                         f"--short {SHORT['average']})")
+    ap.add_argument("--start-settle", type=float, default=None,
+                    help=f"s of robot time before anything moves (default "
+                         f"{DEFAULTS['start_settle']})")
     args = ap.parse_args(argv)
-    if args.short:
-        args.beta_range = args.beta_range or SHORT["beta_range"]
-        args.settle, args.average = SHORT["settle"], SHORT["average"]
-        args.nullspace_speed = SHORT["nullspace_speed"]
+    base = SHORT if args.short else DEFAULTS
+    for key in ("beta_range", "nullspace_speed", "settle", "average", "start_settle"):
+        if getattr(args, key) is None:          # not given: --short's or the default
+            setattr(args, key, base.get(key, DEFAULTS[key]))
     if args.speed < 0 or args.beta_step <= 0 or args.nullspace_speed <= 0 \
-            or args.settle < 0 or args.average <= 0:
-        ap.error("--speed, --settle >= 0; --beta-step, --nullspace-speed, "
+            or args.settle < 0 or args.average <= 0 or args.start_settle < 0:
+        ap.error("--speed, --settle, --start-settle >= 0; --beta-step, --nullspace-speed, "
                  "--average > 0")
     return args
 
@@ -99,13 +113,15 @@ def run(args, out_dir: Path) -> dict:
                               identify_settle=args.settle, identify_average=args.average,
                               bag=str(bag_dir))
     popt = P4Options(loads=tuple(float(f) for f in case.data["loads_n"] if f > 0),
-                     settle=args.settle, average=args.average)
+                     settle=args.settle, average=args.average,
+                     start_settle=args.start_settle)
     done = case_run.run_graph(out_dir, opt,
                               lambda node, graph: (P4Protocol(node, plan, popt).run(), node.now()))
     (rec, robot_time), codes, wall = done.result, done.codes, done.wall_s
     settings = {"beta_step_deg": args.beta_step, "short": bool(args.short), "speed": args.speed,
                 "nullspace_speed_rad_s": args.nullspace_speed, "settle_s": args.settle,
-                "average_s": args.average, "loads_n": [0.0, *popt.loads], "tracker": tracker,
+                "average_s": args.average, "start_settle_s": args.start_settle,
+                "loads_n": [0.0, *popt.loads], "tracker": tracker,
                 "robot_time_s": robot_time, "wall_time_s": wall,
                 "speed_achieved": accounting.speed_achieved(robot_time, wall),
                 "exit_codes": codes, "bag": "bag/"}

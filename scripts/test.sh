@@ -9,8 +9,8 @@ cd "$ROOT"
 set +u; source scripts/env.sh; set -u
 export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
 export MPLBACKEND=Agg
-# Two pytest workers by default (pytest-xdist): the graph tests mostly wait on lock-step
-# round trips between node processes, so two graphs share the 2 cores well; --dist loadfile keeps
-# each test file (and its module-scoped graph) on one worker. NSC_TEST_WORKERS=0 runs everything
-# in one process (a later `-n N` among the arguments also wins).
-python -m pytest -c "$ROOT/pytest.ini" -n "${NSC_TEST_WORKERS:-2}" --dist loadfile "$@"
+# One process by default. NSC_TEST_WORKERS=2 runs two pytest-xdist workers (--dist loadfile: a
+# file and its module-scoped graph stay on one worker): 5.3-5.7 min instead of ~7 min here, but
+# two lock-stepped graphs on 2 cores still starve the identifier in two tests (online RLS,
+# bag replay), so CI keeps one worker until those are load-proof.
+python -m pytest -c "$ROOT/pytest.ini" -n "${NSC_TEST_WORKERS:-0}" --dist loadfile "$@"

@@ -99,13 +99,14 @@ def test_lock_at_run_time_zero_sensor_and_reset(bridge):
     probe.wait_until(lambda: probe.displacement is not None, 10, "tcp_displacement")
     assert abs(probe.displacement.vector.y) > 1e-4
     assert probe.call(Trigger, "zero_sensor", Trigger.Request()).success
-    probe.wait_sim(0.05)
-    assert abs(probe.displacement.vector.y) <= 3e-6
+    # conditions, not sim-time windows: the service acts at the bridge's time, which a starved
+    # client's view (its newest stamps) can trail by more than any fixed margin
+    probe.wait_until(lambda: abs(probe.displacement.vector.y) <= 3e-6, 20, "sensor zeroed")
     res = probe.call(LockJoints, "lock_joints",
                      LockJoints.Request(joint_names=["joint_u"], positions=[], unlock=True))
     assert res.success and "unlocked joint_u" in res.message
-    probe.wait_sim(0.3)
-    assert abs(_position(probe, 3) - Q0_U) > 1e-4  # compliant again, deflected by the load
+    probe.wait_until(lambda: abs(_position(probe, 3) - Q0_U) > 1e-4, 20,
+                     "joint_u compliant again, deflected by the load")
     assert probe.call(Trigger, "reset", Trigger.Request()).success
     # the reset's own sim time: the first applied_wrench without the load (a starved client's
     # view of the bridge can lag by more than a wait_sim margin, so count from the reset itself)

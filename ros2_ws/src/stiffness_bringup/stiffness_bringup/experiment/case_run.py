@@ -73,14 +73,14 @@ def start_graph(graph: ProcessGraph, opt: graphs.GraphOptions, client_class=None
     return the runner's client once the whole graph is discovered (its wait_for_nodes).
 
     The node processes are launched at once and the client is made while they start up (their
-    start-up is mostly Python imports; and DDS discovery is quick among participants that
-    appear together, while one that joins a settled graph waited ~3 s here to match its peers).
+    start-up is mostly Python imports; run_graph's dds_profile makes their discovery quick).
     With ``switch_off`` the robot must not move before the controller is switched off: the
     lock-stepped bridge's first step waits for one joint_states subscriber more than the
-    graph's listeners (its ``lockstep_start_subscribers``), the client's start gate, which the
-    client opens only once enable(False) has been answered (RunnerClient.open_start_gate) and
-    closes after the first step. A graph whose bridge has no such start condition gets its
-    bridge launched after the switch-off instead (the old order)."""
+    graph's listeners (its ``lockstep_start_subscribers``): the client's start gate, which the
+    client opens only once the whole graph is discovered and enable(False) has been answered
+    (RunnerClient.open_start_gate), and closes after the first step. A graph whose bridge has
+    no such start condition gets its bridge launched after the switch-off instead (the order
+    before the gate)."""
     if client_class is None:
         from .ros_client import RunnerClient as client_class
 
@@ -100,8 +100,16 @@ def start_graph(graph: ProcessGraph, opt: graphs.GraphOptions, client_class=None
     started = _launch(graph, specs[:split])
     client = client_class(graph.domain_id)
     _wait_ready(graph, specs[:split])
-    if switch_off:
-        client.wait_for_nodes([n for n in started if n != BRIDGE])
+    if gated:
+        # the whole graph discovered before the robot moves (its bridge is up, waiting at the
+        # gate), then one announcement period more: the gate's opening starts the robot at
+        # once, and a pair the runner cannot see match (controller -> recorder on
+        # joint_commands: discovered by the runner is not yet matched between them; measured
+        # once 12 ms later, the first 12 commands missing from the bag) gets that margin
+        client.wait_for_nodes(started, settle=dds_profile.ANNOUNCEMENT_S)
+        client.enable(False)
+    elif switch_off:
+        client.wait_for_nodes(started)
         client.enable(False)
     if gated:
         client.open_start_gate()
@@ -143,10 +151,9 @@ def stop_graph(graph: ProcessGraph, first: str = BRIDGE, last: str = "bag_record
     everything it records has stopped). ProcessGraph.stop escalates for a node that did not
     exit.
 
-    Not everything at once: measured, the recorder then missed the controller's last 13
-    joint_commands (it exited with them in flight) and the identifier once died of SIGSEGV in
-    its shutdown with input still arriving. Not the old one-by-one order either (the waves
-    save one node's exit time). A lock-stepped bridge stopped before its controller takes
+    Not everything at once: measured so, the identifier once died of SIGSEGV (exit -11) in its
+    shutdown with input still arriving. Not the old one-by-one order either (the waves save
+    one node's exit time). A lock-stepped bridge stopped before its controller takes
     ~2.3 s to exit here: its loop sits out the wait for the answer to its last joint_states
     (lockstep_timeout 2 s; the stop flag ends it uncounted)."""
     names = list(graph.nodes)

@@ -67,7 +67,9 @@ class RunRecord:
     q_path: list = field(default_factory=list)
     tcp_model: list = field(default_factory=list)    # fk(q_cmd) (m)
     tcp_target: list = field(default_factory=list)
-    tcp_measured: list = field(default_factory=list)  # (t, xyz) from the bridge (m)
+    #: (t, xyz) from the bridge (m) during the motion, the first at rest before it (the tool
+    #: drift's reference)
+    tcp_measured: list = field(default_factory=list)
     crossing_time: float | None = None
     events: list = field(default_factory=list)
     steps: list = field(default_factory=list)        # see STEPS: one entry per step run

@@ -160,11 +160,12 @@ class RunnerClient(GraphClient):
         except GraphTimeout as exc:
             raise RunnerError(str(exc)) from None
 
-    def wait_for_nodes(self, started, timeout: float | None = None) -> None:
+    def wait_for_nodes(self, started, timeout: float | None = None, settle: float = 0.0) -> None:
         """The runner's discovery barrier for the nodes ``started`` so far: its own taps have
         matched their publishers, the pairs between the nodes of graph GRAPH are discovered
-        (graphs.barrier) and the services it calls are ready; RunnerError naming what is
-        missing otherwise (after timeout s, default DISCOVERY_TIMEOUT)."""
+        (graphs.barrier) and the services it calls are ready, then ``settle`` s more (wall);
+        RunnerError naming what is missing otherwise (after timeout s, default
+        DISCOVERY_TIMEOUT)."""
         started = set(started)
         pubs = []
         if self.CONTROLLER in started:
@@ -176,7 +177,7 @@ class RunnerClient(GraphClient):
         try:
             self.wait_for_barrier(graphs.barrier(self.GRAPH, started),
                                   timeout=self.DISCOVERY_TIMEOUT if timeout is None else timeout,
-                                  publishers=pubs)
+                                  publishers=pubs, settle=settle)
         except GraphTimeout as exc:
             raise RunnerError(str(exc)) from None
 

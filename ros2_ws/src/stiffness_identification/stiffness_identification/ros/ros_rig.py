@@ -252,9 +252,14 @@ class BridgeRig:
         waited = AwakeTimer(timeout)
         tol = 1e-6 * max(1.0, float(np.abs(force).max()))
         while not waited.expired():
-            last = self.applied.latest()
-            if last is not None and last[0] >= t_sent and np.abs(last[1] - force).max() <= tol:
-                return last[0]
+            # the FIRST report of F stamped from t_sent on (not the latest one): the plateau
+            # starts where the bridge applied it, however late this loop looks (a loaded
+            # identifier, or one replaying a bag, would otherwise start its windows late)
+            t, f = self.applied.between(t_sent, float("inf"))
+            if len(t):
+                hit = np.flatnonzero(np.abs(np.asarray(f) - force).max(axis=1) <= tol)
+                if hit.size:
+                    return float(t[hit[0]])
             time.sleep(0.002)
         raise ProcedureError(f"the bridge did not apply F = {np.round(force, 3).tolist()} N within "
                              f"{timeout:.0f} s (applied_wrench unchanged: is sim_bridge running, "

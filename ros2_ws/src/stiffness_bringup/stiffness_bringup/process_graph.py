@@ -5,7 +5,9 @@ the launch scripts, the experiment runner and the integration tests all start no
 It imports no rclpy: it only manages operating-system processes and their environment.
 
 Every process started here gets ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` (DDS never leaves
-loopback) and the ``ROS_DOMAIN_ID`` of its graph, so parallel runs do not see each other.
+loopback) and the ``ROS_DOMAIN_ID`` of its graph, so parallel runs do not see each other, and a
+Fast DDS participant ID of its own (dds_profile: a process restarted after a SIGKILL would
+otherwise inherit the dead one's shared-memory port and receive nothing).
 
 Resource accounting (Linux /proc): :func:`proc_usage` reads a process's CPU time
 c = (utime + stime) / CLK_TCK [s] (all its threads) and resident memory VmRSS [bytes];
@@ -25,6 +27,8 @@ import tempfile
 import time
 from pathlib import Path
 from typing import Iterable, Mapping, Sequence
+
+from . import dds_profile
 
 #: Largest ROS_DOMAIN_ID that is valid on every platform with the default port mapping.
 MAX_DOMAIN_ID = 101
@@ -271,11 +275,17 @@ class ProcessGraph:
         self.log_dir = Path(log_dir) if log_dir else Path(tempfile.mkdtemp(prefix="nsc_graph_"))
         self.env = ros_env(self.domain_id, extra_env)
         self.nodes: dict[str, NodeProcess] = {}
+        self._started = 0      # processes started so far: the next one's participant ID
 
     def start(self, name: str, cmd: Sequence[str], ready: str | None = None,
               timeout: float = 30.0) -> NodeProcess:
-        """Start ``cmd`` as node process ``name``; if ``ready`` is a regex, wait for it in the log."""
-        proc = NodeProcess(name, cmd, self.env, self.log_dir)
+        """Start ``cmd`` as node process ``name``; if ``ready`` is a regex, wait for it in the log.
+        The process gets the next participant ID of this graph (dds_profile.participant_id)."""
+        env = dict(self.env)
+        env.update(dds_profile.process_env(self.env, self.log_dir,
+                                           dds_profile.participant_id(self._started)))
+        self._started += 1
+        proc = NodeProcess(name, cmd, env, self.log_dir)
         self.nodes[name] = proc
         if ready:
             proc.wait_for(ready, timeout)

@@ -29,7 +29,7 @@ from typing import Callable
 from stiffness_bringup import graphs
 from stiffness_bringup.process_graph import NodeStartError, ProcessGraph
 
-from . import dds_profile
+from .. import dds_profile
 
 
 def parser(prog: str, doc: str) -> argparse.ArgumentParser:

@@ -25,7 +25,8 @@ import numpy as np
 from stiffness_bringup import graphs
 from stiffness_bringup.process_graph import ProcessGraph, cpu_fractions, proc_usage
 
-from . import accounting, case_data, case_run, dds_profile
+from .. import dds_profile
+from . import accounting, case_data, case_run
 from .faults import FaultInjector
 from .gamma import chatter_free_gamma
 from .protocol import Protocol, ProtocolOptions, StepFailed, identify_timeout

@@ -23,9 +23,13 @@ subscriptions only.
 from __future__ import annotations
 
 import os
+import tempfile
 import threading
 import time
+from pathlib import Path
 from typing import Any, Callable, Iterable, Mapping
+
+from .. import dds_profile
 
 
 class GraphTimeout(AssertionError, TimeoutError):
@@ -112,8 +116,10 @@ class GraphClient:
                 domain_id = int(os.environ["ROS_DOMAIN_ID"])
             else:
                 domain_id = 0
-        # discovery scope must be set before the context is initialised
+        # discovery scope must be set before the context is initialised, and the participant
+        # profile (0.2 s announcements) before this process's first participant
         os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+        dds_profile.ensure(Path(tempfile.gettempdir()) / f"nsc_dds_{os.getpid()}")
         import rclpy
         from rclpy.executors import MultiThreadedExecutor, SingleThreadedExecutor
         from rclpy.parameter import Parameter

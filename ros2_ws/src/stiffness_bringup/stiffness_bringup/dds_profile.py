@@ -1,0 +1,117 @@
+"""Fast DDS participant profiles for our graphs: quick discovery, and a fresh participant ID for
+every process a graph starts.
+
+Announcement period. Fast DDS (rmw_fastrtps_cpp 8.4.3, Fast DDS 2.14 here) announces a new
+participant in a short burst, then once per announcement period T_a (``leaseAnnouncement``, 3 s
+by default). A participant created after another one's burst learns of it only at that one's
+next announcement, so a graph whose processes create their participants a few tenths of a
+second apart (their Python imports differ) is discovered up to T_a after the last one is up.
+Measured here (4 node processes + the runner's client, all launched at once): the discovery
+barrier passed 3.1-3.3 s after the last node was ready with T_a = 3 s, 0.5-0.6 s with
+T_a = 0.2 s. T_a = ANNOUNCEMENT_S costs one small discovery message per participant per T_a on
+loopback (5 participants: 25 messages/s). The lease duration (20 s) is unchanged.
+
+Participant IDs. Under ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` this rmw always adds Fast
+DDS's shared-memory transport (an XML profile cannot remove it), and its receive port is named
+after the participant ID: port = 7400 + 250 d + 10 + 2 i (domain d, participant ID i). A process
+killed with SIGKILL leaves its port behind; a new participant given the same ID (the automatic
+choice is the lowest free one, i.e. exactly the dead one's) gets a new port of that name, but
+every process that had sent to the dead one keeps writing into the old one: the new process is
+"matched" and receives nothing (eProsima/Fast-DDS#5053). Measured here with a 1 kHz publisher
+and a subscriber killed and restarted six times: the restarted subscriber received nothing in
+5 of 6 restarts; with the dead one's ID held by another participant, in 0 of 6. So a
+ProcessGraph gives each process it starts its own ID (FIRST_ID, FIRST_ID + 1, ..., never the
+same twice in one graph while fewer than ID_COUNT have been started), written into a
+per-process profile. In-process clients (tests, the runner) keep automatic IDs, which start at
+0 and so stay below FIRST_ID. With ``MAX_DOMAIN_ID`` 101 the highest port is
+7400 + 25250 + 10 + 2 * 49 + 1 = 32759, below Linux's ephemeral range (32768 on).
+
+The rmw reads the profile from ``FASTRTPS_DEFAULT_PROFILES_FILE`` (``FASTDDS_DEFAULT_PROFILES_FILE``
+was not honoured by this version); a profile the user's environment already names is kept as it
+is (then IDs are automatic, and a restart after SIGKILL may meet the bug above). Pure: no rclpy.
+"""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Mapping
+
+#: s between two announcements of a participant (Fast DDS default: 3 s)
+ANNOUNCEMENT_S = 0.2
+#: the environment variable the rmw reads the default XML profiles from
+ENV = "FASTRTPS_DEFAULT_PROFILES_FILE"
+#: a profile named there by the user is kept as it is
+USER_ENV = (ENV, "FASTDDS_DEFAULT_PROFILES_FILE")
+#: set beside ENV when the profile it names is one of ours (so it may be replaced per process)
+OURS_ENV = "NSC_FASTDDS_PROFILE"
+FILE_NAME = "fastdds_profile.xml"
+#: participant IDs given to the processes of a graph: FIRST_ID ... FIRST_ID + ID_COUNT - 1
+FIRST_ID = 10
+ID_COUNT = 40
+
+
+def profile_xml(announcement_s: float = ANNOUNCEMENT_S, participant_id: int | None = None) -> str:
+    """The XML of a default participant profile with announcement period ``announcement_s`` s
+    and, if given, participant ID ``participant_id`` (None: chosen by Fast DDS)."""
+    sec = int(announcement_s)
+    nanosec = int(round((announcement_s - sec) * 1e9))
+    pid = "" if participant_id is None else f"\n      <participantID>{int(participant_id)}</participantID>"
+    return f"""<?xml version="1.0" encoding="UTF-8" ?>
+<!-- stiffness_bringup.dds_profile: participants announce every {announcement_s} s -->
+<profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <participant profile_name="stiffness_graph" is_default_profile="true">
+    <rtps>{pid}
+      <builtin>
+        <discovery_config>
+          <leaseAnnouncement><sec>{sec}</sec><nanosec>{nanosec}</nanosec></leaseAnnouncement>
+        </discovery_config>
+      </builtin>
+    </rtps>
+  </participant>
+</profiles>
+"""
+
+
+def user_profile(env: Mapping[str, str]) -> str | None:
+    """The profile file the user's environment ``env`` names (not one of ours), or None."""
+    ours = env.get(OURS_ENV)
+    for name in USER_ENV:
+        value = env.get(name)
+        if value and value != ours:
+            return value
+    return None
+
+
+def ensure(folder: str | os.PathLike) -> dict[str, str]:
+    """Write the profile into ``folder`` and name it in this process's environment (call it
+    before this process creates its first participant: the profiles are read once); the
+    variables for the node processes (ProcessGraph extra_env). {} when the environment already
+    names a profile."""
+    if user_profile(os.environ) or os.environ.get(OURS_ENV):
+        return {}
+    path = Path(folder) / FILE_NAME
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(profile_xml())
+    os.environ[ENV] = os.environ[OURS_ENV] = str(path)
+    return {ENV: str(path), OURS_ENV: str(path)}
+
+
+def participant_id(k: int) -> int:
+    """The participant ID of a graph's k-th started process (k = 0, 1, ...)."""
+    return FIRST_ID + int(k) % ID_COUNT
+
+
+def process_env(env: Mapping[str, str], folder: str | os.PathLike, pid: int) -> dict[str, str]:
+    """The variables that give one node process participant ID ``pid``: a profile
+    ``folder/fastdds_p<pid>.xml`` (announcement period ANNOUNCEMENT_S) named in ENV. {} when
+    ``env`` names a user's profile, which is kept."""
+    if user_profile(env):
+        return {}
+    path = Path(folder) / f"fastdds_p{int(pid)}.xml"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    text = profile_xml(participant_id=pid)
+    if not path.exists() or path.read_text() != text:
+        tmp = path.with_name(f"{path.name}.{os.getpid()}.tmp")
+        tmp.write_text(text)
+        os.replace(tmp, path)     # a process starting meanwhile never reads half a file
+    return {ENV: str(path), OURS_ENV: str(path)}

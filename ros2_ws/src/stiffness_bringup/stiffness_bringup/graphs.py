@@ -20,6 +20,13 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Mapping
 
+#: wall s a lock-stepped bridge of our graphs (the runner's and the tests') waits for the command
+#: answering its joint_states before it steps on with the held one (counted as a lock-step
+#: time-out). A fail-safe only: a run must have none. 0.5 s (the bridge's default) was tripped
+#: twice in one CI run by a controller starved on the loaded 2-core machine, which made the
+#: run non-deterministic; a dead controller is caught by the process watchers long before.
+LOCKSTEP_TIMEOUT = 5.0
+
 #: log line each node prints once it is ready (process_graph waits for it)
 READY = {
     "bag_recorder": r"recording to",
@@ -241,7 +248,7 @@ def _parameters(node: str, graph: str, opt: GraphOptions) -> dict[str, object]:
             # lock-stepped run must have none (counted in bridge_status, checked in summary)
             listeners = sum(n in GRAPHS[graph] for n in JOINT_STATES_LISTENERS)
             return {"real_time_factor": float(opt.speed), "lockstep": True,
-                    "lockstep_start_subscribers": listeners, "lockstep_timeout": 2.0,
+                    "lockstep_start_subscribers": listeners, "lockstep_timeout": LOCKSTEP_TIMEOUT,
                     "publish_clock": True, "gui": opt.gui, "sensor_noise": opt.sensor_noise,
                     "pose_rate": 1000.0 if opt.excitation == "rotating" else 100.0}
     if graph == "vsa_experiment":

@@ -42,6 +42,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from stiffness_bringup.graphs import LOCKSTEP_TIMEOUT
 from stiffness_bringup.testing.bag_graph import quiet_graph
 from stiffness_bringup.testing.identification_graph import BRIDGE, CONFIG, client_node, matrix, share
 
@@ -95,7 +96,7 @@ def _record_real_run(tmp_path: Path, bag: Path) -> tuple[object, float, object]:
                                            "sia10f_planar.yaml",
                                params={"use_sim_time": True})
         bridge = graph.start_node("robot_sim_bridge", "sim_bridge",
-                                  params={**BRIDGE, "lockstep": True, "lockstep_timeout": 0.5,
+                                  params={**BRIDGE, "lockstep": True, "lockstep_timeout": LOCKSTEP_TIMEOUT,
                                           "lockstep_start_subscribers": 4})
         with client_node(graph, "real_run_client") as node:    # discovered with the nodes
             for proc, ready in ((rec, "recording to"), (ident, "stiffness_identifier ready"),

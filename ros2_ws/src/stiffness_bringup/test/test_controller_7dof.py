@@ -11,6 +11,7 @@ import pytest
 from geometry_msgs.msg import PoseStamped
 from stiffness_msgs.msg import ControllerState
 
+from stiffness_bringup.graphs import LOCKSTEP_TIMEOUT
 from stiffness_bringup.process_graph import ProcessGraph
 
 pytestmark = pytest.mark.ros
@@ -26,7 +27,7 @@ def stamp(msg) -> float:
 def test_7dof_pose_held_during_self_motion(probe_class):
     with ProcessGraph() as g:
         g.start_node("robot_sim_bridge", "sim_bridge", ready="sim_bridge ready", timeout=60,
-                     params={"real_time_factor": 0.0, "lockstep": True, "lockstep_timeout": 0.5,
+                     params={"real_time_factor": 0.0, "lockstep": True, "lockstep_timeout": LOCKSTEP_TIMEOUT,
                              "initial_positions": Q7})
         probe = probe_class(g.domain_id)
         try:

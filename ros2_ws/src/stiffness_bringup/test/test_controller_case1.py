@@ -25,6 +25,7 @@ from nullspace_stiffness_controller.core.objectives import make_objective
 from nullspace_stiffness_controller.core.projector import NullspaceStep
 from nullspace_stiffness_controller.core.robot_model import RobotModel
 from nullspace_stiffness_controller.core.stiffness import paper_stiffness
+from stiffness_bringup.graphs import LOCKSTEP_TIMEOUT
 from stiffness_bringup.process_graph import ProcessGraph
 
 CASE1 = sd.case("p1_case1")          # P1 Table I CASE#1 (SI)
@@ -58,7 +59,7 @@ def planar(probe_class):
     with ProcessGraph() as g:
         g.start_node("robot_sim_bridge", "sim_bridge",
                      params_file=f"{share('robot_sim_bridge')}/config/sia10f_planar.yaml",
-                     params={"real_time_factor": 0.0, "lockstep": True, "lockstep_timeout": 0.5},
+                     params={"real_time_factor": 0.0, "lockstep": True, "lockstep_timeout": LOCKSTEP_TIMEOUT},
                      ready="sim_bridge ready", timeout=60)
         probe = probe_class(g.domain_id)
         probe.subscribe("controller_state", ControllerState)

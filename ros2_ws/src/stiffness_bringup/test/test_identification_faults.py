@@ -30,6 +30,13 @@ from stiffness_bringup.testing.identification_graph import CONFIG, bridge_and_id
 pytestmark = pytest.mark.ros
 
 
+def identify_servers(node) -> set[bytes]:
+    """GIDs of the request readers of every identify server the client's graph lists (a
+    killed server's stay listed until its lease runs out)."""
+    infos = node.node.get_subscriptions_info_by_topic("rq/identifyRequest", no_mangle=True)
+    return {bytes(i.endpoint_gid) for i in infos}
+
+
 def request(forces=(), settle=0.2, average=0.2, negatives=True, zero=True):
     from geometry_msgs.msg import Vector3
     from stiffness_msgs.srv import Identify
@@ -69,17 +76,21 @@ def test_killed_mid_procedure_wrench_per_contract_and_restart_identifies(tmp_pat
                   f"({force.x:.1f}, {force.y:.1f}) N (one-shot external_wrench)")
             assert force.x == pytest.approx(74.0) and force.y == pytest.approx(0.0)
         assert graph.nodes["sim_bridge"].alive
-        # the killed process's DDS endpoints linger until its lease runs out; a request sent
-        # while they still count as "the identify server" would go to the dead one only
-        node.wait_for(lambda: not any(n.startswith("stiffness_identifier") for n, _ in
-                                      node.node.get_node_names_and_namespaces()),
-                      timeout=60.0, what="the killed identifier to leave the graph")
+        # the killed process's DDS endpoints linger until its lease runs out (20 s), so "the
+        # identify service is there" may mean the dead server: a request sent before the new
+        # server is discovered would reach the dead one only. So the new server is waited for by
+        # the GID of its request reader, one the dead server did not have.
+        dead = identify_servers(node)
         # a new identifier process (same node name and parameters) identifies again
         cmd = executable("stiffness_identification", "stiffness_identifier") + ros_args(
             {"use_sim_time": True}, params_file=CONFIG)
         graph.start("stiffness_identifier_2", cmd, ready="stiffness_identifier ready", timeout=60)
+        node.wait_for(lambda: identify_servers(node) - dead, timeout=30.0,
+                      what="the new identifier's identify server")
         node.wait_for_graph(subscriptions=["tcp_displacement"], services={"identify": Identify},
                             timeout=30.0, settle=0.5)
+        print(f"identify servers: {len(dead)} dead one(s) listed after the kill, "
+              f"{len(identify_servers(node) & dead)} still listed when the new one is asked")
         res = node.call(Identify, "identify", request(settle=0.3, average=0.3))
         assert res.success and res.estimate.valid, res.message
         # the identifier saw zero force applied before it answered (stamped before the estimate):

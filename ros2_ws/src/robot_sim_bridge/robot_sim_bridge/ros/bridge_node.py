@@ -337,6 +337,11 @@ def main(args=None) -> None:
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except Exception:
+        # rclpy's SIGINT handler shuts the context down; a wait set the executor builds after
+        # that raises RCLError ("the given context is not valid"): a stop, not a failure
+        if rclpy.ok():
+            raise
     finally:
         if node is not None:
             node.loop.stop()

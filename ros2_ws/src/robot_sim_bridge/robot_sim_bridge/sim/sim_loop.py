@@ -36,6 +36,10 @@ from .pacing import LockstepGate, Pacer, reduce_timer_slack
 from .sim_core import SimCore
 
 
+#: s: the longest a lock-step wait for the answering command blocks before it looks at stop()
+STOP_SLICE_S = 0.05
+
+
 @dataclass
 class Snapshot:
     """The state at one instant: stamp (integer ns of sim time), joint vectors (rad, rad/s,
@@ -156,7 +160,8 @@ class SimLoop:
             if remaining <= 0.0:
                 self.gate.count_timeout()
                 return
-            self.poll(remaining)
+            # in slices: stop() (a SIGINT) must not sit out a long lockstep_timeout
+            self.poll(min(remaining, STOP_SLICE_S))
 
     def _wait_to_start(self) -> None:
         """Lock-step: hold the first step until ``start_ready()`` (no time-out counted)."""

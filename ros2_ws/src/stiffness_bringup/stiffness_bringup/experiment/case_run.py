@@ -153,9 +153,9 @@ def stop_graph(graph: ProcessGraph, first: str = BRIDGE, last: str = "bag_record
 
     Not everything at once: measured so, the identifier once died of SIGSEGV (exit -11) in its
     shutdown with input still arriving. Not the old one-by-one order either (the waves save
-    one node's exit time). A lock-stepped bridge stopped before its controller takes
-    ~2.3 s to exit here: its loop sits out the wait for the answer to its last joint_states
-    (lockstep_timeout 2 s; the stop flag ends it uncounted)."""
+    one node's exit time). A lock-stepped bridge stopped before its controller used to
+    take ~2.3 s to exit: its loop sat out the wait for the answer to its last joint_states
+    (now it looks at the stop flag every 50 ms; the stop ends the wait uncounted)."""
     names = list(graph.nodes)
     waves = [[n for n in names if n == first], [n for n in names if n not in (first, last)]]
     deadline = time.monotonic() + timeout

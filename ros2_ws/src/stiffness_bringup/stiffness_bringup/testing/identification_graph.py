@@ -3,11 +3,13 @@ lock-free fast pacing, /clock) and the identifier on sim time, plus an in-test r
 from __future__ import annotations
 
 import math
+import re
 from contextlib import contextmanager
 
 import numpy as np
 
 from stiffness_bringup import graphs
+from stiffness_bringup.graphs import LOCKSTEP_TIMEOUT
 from stiffness_bringup.process_graph import ProcessGraph
 from stiffness_bringup.testing.graph_client import GraphClient
 
@@ -30,11 +32,13 @@ def share(pkg: str) -> str:
 @contextmanager
 def bridge_and_identifier(tmp_path, bridge_extra=None, ident_extra=None, controller=None):
     """The bridge (CASE#1 q_in), optionally the null-space controller (params ``controller``, on
-    P1's planar config; the bridge then runs lock-step with it), and the identifier."""
+    P1's planar config; the bridge then runs lock-step with it), and the identifier. A
+    lock-stepped graph must end with no lock-step time-out (the bridge's stop line): one means
+    the run was not deterministic, and the test says so instead of judging its figures."""
     with ProcessGraph(log_dir=tmp_path) as graph:
         bridge = {**BRIDGE, **(bridge_extra or {})}
         if controller is not None:
-            bridge.update(lockstep=True, lockstep_timeout=0.5)
+            bridge.update(lockstep=True, lockstep_timeout=LOCKSTEP_TIMEOUT)
         graph.start_node("robot_sim_bridge", "sim_bridge", params=bridge,
                          ready="sim_bridge ready", timeout=60)
         graph.start_node("stiffness_identification", "stiffness_identifier",
@@ -46,6 +50,20 @@ def bridge_and_identifier(tmp_path, bridge_extra=None, ident_extra=None, control
                 params_file=f"{share('nullspace_stiffness_controller')}/config/sia10f_planar.yaml",
                 params={**CONTROLLER, **controller}, ready="nullspace_controller ready", timeout=60)
         yield graph
+        if controller is not None:   # the bridge first: no wait of its shutdown is counted
+            graph.stop(["sim_bridge"])
+    if controller is not None:
+        timeouts = lockstep_timeouts(graph.nodes["sim_bridge"].log())
+        assert timeouts in (None, 0), (
+            f"the lock-stepped bridge stepped on {timeouts} times without the controller's answer "
+            f"(lockstep_timeout {LOCKSTEP_TIMEOUT} s): the run was not deterministic")
+
+
+def lockstep_timeouts(bridge_log: str) -> int | None:
+    """The lock-step time-outs of the bridge's stop line ("... lock-step time-outs N ..."), or
+    None if the log has no stop line."""
+    found = re.findall(r"lock-step time-outs (\d+)", bridge_log)
+    return int(found[-1]) if found else None
 
 
 class Client(GraphClient):

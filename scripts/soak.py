@@ -7,10 +7,11 @@ CASE#1 set-up (bag_recorder, nullspace_controller, stiffness_identifier, sim_bri
 /clock from the bridge), null-space motion on, K_xd changed every ``--period`` s of robot time,
 alternately through the ``desired_stiffness`` topic and the ``desired_stiffness`` parameter
 (diagonal values, N/m). At the end it prints: commands published vs bridge steps, lock-step
-time-outs, messages recorded vs published per topic (published: joint_states one per bridge
-step, joint_commands one per answered step, and the bridge's decimated streams
-ceil(n / decimation) with decimation = round(1 / (rate * time_step)) of its sensor_rate,
-pose_rate and clock_rate, n = joint_states published = max(steps, commands received)), what
+time-outs, messages recorded vs published per topic (published: the bridge's own per-topic
+counts from its stop line, joint_commands one per answered step; from a bridge without them,
+joint_states one per bridge step and the decimated streams ceil(n / decimation) with
+decimation = round(1 / (rate * time_step)) of its sensor_rate, pose_rate and clock_rate,
+n = joint_states published = max(steps, commands received)), what
 the identifier's subscriptions took and lost (from its stop line; lost = publication sequence
 gaps), RSS growth per node (VmRSS from /proc, MB, from the
 end of a warm-up to the end, and over the second half of the run: a leak grows in both, a
@@ -173,7 +174,8 @@ def main(argv=None) -> int:
     bridge = accounting.bridge_figures(logs.get("sim_bridge", ""), status)
     written, received = accounting.recorder_counts(logs.get("bag_recorder", ""))
     msgs = accounting.messages(bridge, written, received)
-    if bridge.get("steps") is not None:       # the bridge's decimated streams (docstring)
+    if bridge.get("steps") is not None and not bridge.get("published"):
+        # a bridge that does not print its per-topic counts: its decimated streams (docstring)
         # joint_states published: "stopped at t" / dt can be one short of them (the stop may
         # land after a publish at t); in lock-step each command received answered one
         published = max(bridge["steps"], bridge.get("commands_received") or 0)

@@ -15,6 +15,7 @@ The parameters are bound from ``robot_sim_bridge.sim.params`` (stiffness_params)
 """
 from __future__ import annotations
 
+import json
 import math
 import os
 import time
@@ -351,7 +352,8 @@ def main(args=None) -> None:
                 f"{node.loop.pacer.re_anchors}, lock-step time-outs {node.loop.gate.timeouts}, "
                 f"late commands {node.loop.gate.late}, commands received "
                 f"{st['commands_received']} / rejected {st['commands_rejected']}; "
-                f"{node.loop.period_stats()}")
+                f"{node.loop.period_stats()}; published per topic "
+                f"{json.dumps(node.state.published)}")
             node.sim.close()
             node.destroy_node()
         if rclpy.ok():

@@ -50,6 +50,10 @@ class StatePublisher:
                  pose_rate: float, clock_rate: float | None, on_saturated=None):
         self.sensor = sensor
         self.on_saturated = on_saturated
+        #: messages published per topic so far (counted after each publish returned: a step cut
+        #: short by the shutdown counts only what it sent); the bridge's stop line prints them
+        self.published = {"/joint_states": 0, "/tcp_displacement": 0, "/tcp_pose": 0,
+                          "/applied_wrench": 0, "/clock": 0}
         self.sensor_every = every(sensor_rate, dt)
         self.pose_every = every(pose_rate, dt)
         self.clock_every = every(clock_rate, dt) if clock_rate else 0
@@ -83,20 +87,25 @@ class StatePublisher:
 
     def _publish_raw(self, s: Snapshot) -> None:
         """Publish the state of one step as CDR bytes (decimated topics when due)."""
-        ns, step = s.stamp_ns, s.step
+        ns, step, n = s.stamp_ns, s.step, self.published
         _send(self.pub_js, self.cdr_js.fill(ns, s.q.tolist(), s.qd.tolist(), s.tau.tolist()))
+        n["/joint_states"] += 1
         if self.clock_every and step % self.clock_every == 0:
             _send(self.pub_clock, self.cdr_clock.fill(ns))
+            n["/clock"] += 1
         if step % self.sensor_every == 0:
             reading, saturated = self.sensor.read(s.tcp_position)
             _send(self.pub_disp, self.cdr_disp.fill(ns, reading))
+            n["/tcp_displacement"] += 1
             if saturated and self.on_saturated is not None:
                 self.on_saturated()
         if step % self.pose_every == 0:
             _send(self.pub_pose, self.cdr_pose.fill(
                 ns, s.tcp_position.tolist() + s.tcp_orientation.tolist()))
+            n["/tcp_pose"] += 1
             _send(self.pub_wrench, self.cdr_wrench.fill(
                 ns, s.force.tolist() + s.torque.tolist()))
+            n["/applied_wrench"] += 1
 
     def _publish_messages(self, s: Snapshot) -> None:
         """Publish the state of one step as messages (the fallback of ``_publish_raw``)."""
@@ -104,15 +113,18 @@ class StatePublisher:
         _stamp(js.header, s.stamp_ns)
         js.position, js.velocity, js.effort = s.q.tolist(), s.qd.tolist(), s.tau.tolist()
         self.pub_js.publish(js)
+        self.published["/joint_states"] += 1
         if self.clock_every and s.step % self.clock_every == 0:
             self.clock.clock.sec, self.clock.clock.nanosec = divmod(s.stamp_ns, 1_000_000_000)
             self.pub_clock.publish(self.clock)
+            self.published["/clock"] += 1
         if s.step % self.sensor_every == 0:
             reading, saturated = self.sensor.read(s.tcp_position)
             msg = self.disp
             _stamp(msg.header, s.stamp_ns)
             msg.vector.x, msg.vector.y, msg.vector.z = reading.tolist()
             self.pub_disp.publish(msg)
+            self.published["/tcp_displacement"] += 1
             if saturated and self.on_saturated is not None:
                 self.on_saturated()
         if s.step % self.pose_every == 0:
@@ -122,9 +134,11 @@ class StatePublisher:
             p.x, p.y, p.z = s.tcp_position.tolist()
             o.x, o.y, o.z, o.w = s.tcp_orientation.tolist()
             self.pub_pose.publish(pose)
+            self.published["/tcp_pose"] += 1
             w = self.wrench
             _stamp(w.header, s.stamp_ns)
             f, m = w.wrench.force, w.wrench.torque
             f.x, f.y, f.z = s.force.tolist()
             m.x, m.y, m.z = s.torque.tolist()
             self.pub_wrench.publish(w)
+            self.published["/applied_wrench"] += 1

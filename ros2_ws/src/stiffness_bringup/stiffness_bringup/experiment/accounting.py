@@ -21,6 +21,8 @@ import re
 _BRIDGE_STOP = re.compile(r"stopped at t = (?P<t>[0-9.]+) s.*?lock-step time-outs (?P<to>\d+)"
                           r"(?:.*?late commands (?P<late>\d+))?"
                           r"(?:.*?commands received (?P<rx>\d+))?")
+#: the same line's "published per topic {json}" (bridges that count their publications)
+_BRIDGE_PUBLISHED = re.compile(r"stopped at t = .*published per topic (?P<p>\{.*?\})")
 #: the recorder's stop line: "recorded per topic: {json} (received {json})"
 _RECORDED = re.compile(r"recorded per topic: (?P<w>\{.*?\})(?: \(received (?P<r>\{.*?\})\))?$",
                        re.MULTILINE)
@@ -30,7 +32,9 @@ def bridge_figures(log: str, status: dict[str, str], dt: float = 1e-3) -> dict:
     """Bridge steps, lock-step time-outs, late commands and commands received, from its final
     log line (exact, written after the last step) or else its newest bridge_status values."""
     out = {"source": None, "steps": None, "lockstep_timeouts": None, "commands_late": None,
-           "commands_received": None}
+           "commands_received": None, "published": None}
+    for p in _BRIDGE_PUBLISHED.finditer(log or ""):
+        out["published"] = {k: int(v) for k, v in json.loads(p["p"]).items()}
     m = None
     for m in _BRIDGE_STOP.finditer(log or ""):
         pass
@@ -65,7 +69,8 @@ def recorder_counts(log: str) -> tuple[dict[str, int], dict[str, int]]:
 
 
 def messages(bridge: dict, written: dict[str, int], received: dict[str, int]) -> dict:
-    """Published vs recorded: {"bridge_steps", "commands_received_by_bridge",
+    """Published vs recorded (published: the bridge's own per-topic counts when its stop line
+    has them, else joint_states = steps), joint_commands = steps - time-outs: {"bridge_steps", "commands_received_by_bridge",
     "commands_published" (what the recorder saw on joint_commands), "steps_without_command",
     "per_topic": {topic: {"recorded", "received", "published", "lost"}}, "lost_total"}."""
     steps, timeouts = bridge.get("steps"), bridge.get("lockstep_timeouts")
@@ -74,6 +79,8 @@ def messages(bridge: dict, written: dict[str, int], received: dict[str, int]) ->
         published["/joint_states"] = steps
         if timeouts is not None:
             published["/joint_commands"] = steps - timeouts
+    # the bridge's own counts where it printed them (exact, also for a step the stop cut short)
+    published.update(bridge.get("published") or {})
     per_topic = {}
     for topic in sorted(set(written) | set(received)):
         pub = published.get(topic)

@@ -330,6 +330,22 @@ class BridgeRig:
             time.sleep(0.002)
 
     def input_problem(self) -> str:
-        """'' if every input has a sample within stale_timeout of now (allowing a short wall-time
-        grace for subscription lag), else the reason."""
-        return self.wait_data(self.now() - self.stale_timeout)
+        """'' if tcp_displacement is arriving and every input has a sample within stale_timeout
+        of now (allowing a short wall-time grace for subscription lag), else the reason. The
+        arrival check catches a bridge that stopped while this node runs on sim time: its
+        /clock stopped with it, so no input looks stale on that clock (the force would then be
+        waited for until ``clock_timeout``)."""
+        return self.wait_arrival("tcp_displacement") or self.wait_data(self.now() - self.stale_timeout)
+
+    def wait_arrival(self, topic: str, grace: float | None = None) -> str:
+        """'' once a new ``topic`` message has been taken, or the reason after ``grace`` s
+        (default wall_grace) of this thread's awake wall time without one."""
+        grace = self.wall_grace if grace is None else grace
+        before = self.loop.counts().get(topic, 0)
+        waited = AwakeTimer(grace)
+        while self.loop.counts().get(topic, 0) == before:
+            if waited.expired():
+                return (f"missing input: no {topic} arriving for {grace:g} s of wall time (is "
+                        f"sim_bridge running, and not paused?)")
+            time.sleep(0.002)
+        return ""

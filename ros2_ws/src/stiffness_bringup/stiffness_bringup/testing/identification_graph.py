@@ -38,7 +38,12 @@ def bridge_and_identifier(tmp_path, bridge_extra=None, ident_extra=None, control
     with ProcessGraph(log_dir=tmp_path) as graph:
         bridge = {**BRIDGE, **(bridge_extra or {})}
         if controller is not None:
-            bridge.update(lockstep=True, lockstep_timeout=LOCKSTEP_TIMEOUT)
+            # the first step waits for both joint_states subscribers, the identifier and the
+            # controller: with 1 it could start once the identifier and the controller's
+            # joint_commands had matched, before the controller's joint_states had, and the
+            # controller then never saw the first step (a LOCKSTEP_TIMEOUT stall at t = 0)
+            bridge.update(lockstep=True, lockstep_timeout=LOCKSTEP_TIMEOUT,
+                          lockstep_start_subscribers=2)
         graph.start_node("robot_sim_bridge", "sim_bridge", params=bridge,
                          ready="sim_bridge ready", timeout=60)
         graph.start_node("stiffness_identification", "stiffness_identifier",

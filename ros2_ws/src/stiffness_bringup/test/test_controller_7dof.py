@@ -2,6 +2,12 @@
 
 Self-motion of the 7-DoF arm under P1's objective while the whole tool pose is held: position
 within 0.05 mm and orientation within 0.1 mrad of where it started (measured by the bridge).
+
+The joint motion is judged on the bridge's joint_states of the first second of control. The
+bridge's first step waits until its joint_states writer has matched both readers (controller and
+this probe: ``lockstep_start_subscribers`` 2), so the probe has that second from its first step.
+(It was judged on controller_state, whose writer-to-probe match is not gated: a probe that
+matched it late, on a loaded machine, saw only the states after the motion had ended.)
 """
 from __future__ import annotations
 
@@ -9,6 +15,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 from geometry_msgs.msg import PoseStamped
+from sensor_msgs.msg import JointState
 from stiffness_msgs.msg import ControllerState
 
 from stiffness_bringup.graphs import LOCKSTEP_TIMEOUT
@@ -28,11 +35,13 @@ def test_7dof_pose_held_during_self_motion(probe_class):
     with ProcessGraph() as g:
         g.start_node("robot_sim_bridge", "sim_bridge", ready="sim_bridge ready", timeout=60,
                      params={"real_time_factor": 0.0, "lockstep": True, "lockstep_timeout": LOCKSTEP_TIMEOUT,
-                             "initial_positions": Q7})
+                             "lockstep_start_subscribers": 2, "initial_positions": Q7})
         probe = probe_class(g.domain_id)
         try:
             probe.subscribe("controller_state", ControllerState)
             probe.subscribe("tcp_pose", PoseStamped)
+            # polled: taken once at the end, so the queue holds the whole run (~1.3 s at 1 kHz)
+            probe.subscribe("joint_states", JointState, qos=20000, polled=True)
             ctl = g.start_node(
                 "nullspace_stiffness_controller", "nullspace_controller", timeout=60,
                 ready="nullspace_controller ready",
@@ -48,13 +57,16 @@ def test_7dof_pose_held_during_self_motion(probe_class):
                 probe.latest("controller_state")), 120, "1.0 s of sim time")
             states = [s for s in probe.snapshot("controller_state") if s.position_command]
             poses = [p for p in probe.snapshot("tcp_pose") if t0 <= stamp(p) <= t0 + 1.0]
+            joints = [j for j in probe.snapshot("joint_states") if t0 <= stamp(j) <= t0 + 1.0]
         finally:
             probe.close()
     bad = {(s.status, s.status_reason) for s in states[1:] if s.status != ControllerState.STATUS_OK}
     assert not bad, bad
     q = np.array([s.position_command for s in states])
     assert np.all(np.isfinite(q))
-    moved = np.linalg.norm(q[-1] - q[0])
+    assert len(joints) > 900, f"{len(joints)} joint_states in the first second of control"
+    assert stamp(joints[0]) <= t0 + 0.002, "the probe missed the start of the motion"
+    moved = np.linalg.norm(np.array(joints[-1].position) - np.array(joints[0].position))
     x_d = np.array(states[-1].tcp_target)               # x, y, z (m), rotation vector (rad)
     R_d = pin.exp3(x_d[3:])
     dp = max(np.linalg.norm([p.pose.position.x, p.pose.position.y, p.pose.position.z] - x_d[:3])

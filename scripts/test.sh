@@ -9,8 +9,10 @@ cd "$ROOT"
 set +u; source scripts/env.sh; set -u
 export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
 export MPLBACKEND=Agg
-# One process by default. NSC_TEST_WORKERS=2 runs two pytest-xdist workers (--dist loadfile: a
-# file and its module-scoped graph stay on one worker): 5.3-5.7 min instead of ~7 min here, but
-# two lock-stepped graphs on 2 cores still starve the identifier in two tests (online RLS,
-# bag replay), so CI keeps one worker until those are load-proof.
-python -m pytest -c "$ROOT/pytest.ini" -n "${NSC_TEST_WORKERS:-0}" --dist loadfile "$@"
+# Two pytest-xdist workers by default (NSC_TEST_WORKERS=0: one process, no xdist). --dist loadfile
+# keeps a file and its module-scoped graph on one worker; --no-loadscope-reorder keeps the order
+# of conftest.py (end-to-end files first, pure-maths files last, so both workers end together).
+# Two graphs at once on 2 cores is safe since lock-step waits out a starved controller
+# (graphs.LOCKSTEP_TIMEOUT) and the graph tests assert no lock-step time-out happened.
+python -m pytest -c "$ROOT/pytest.ini" -n "${NSC_TEST_WORKERS:-2}" --dist loadfile \
+  --no-loadscope-reorder "$@"

@@ -30,7 +30,9 @@ SAMPLE_S = 0.2
 
 
 def role(cmd: str) -> str:
-    """The role of a process from its command line."""
+    """The role of a process from its command line ("" : a zombie, seen only after it ended)."""
+    if not cmd:
+        return "(ended before it was seen)"
     m = re.search(r"/lib/[a-z_]+/([a-z_]+)( |$)", cmd)
     if m:
         return m.group(1)
@@ -63,17 +65,17 @@ class Sampler(threading.Thread):
         self.cpu = collections.Counter()
         self.starts = collections.Counter()
         self._last: dict[tuple[str, int], list] = {}
-        self._stop = threading.Event()
+        self._done = threading.Event()
 
     def stop(self) -> None:
-        self._stop.set()
+        self._done.set()
         self.join()
 
     def run(self) -> None:
         me = str(os.getpid())
-        while not self._stop.is_set():
+        while not self._done.is_set():
             self.sample(me)
-            self._stop.wait(SAMPLE_S)
+            self._done.wait(SAMPLE_S)
         self.sample(me)
 
     def sample(self, me: str) -> None:
@@ -86,12 +88,15 @@ class Sampler(threading.Thread):
                 if start < self.since:
                     continue
                 key = (pid, start)
-                if key not in self._last:
-                    cmd = open(f"/proc/{pid}/cmdline", "rb").read().replace(b"\0", b" ")
+                cmd = open(f"/proc/{pid}/cmdline", "rb").read().replace(b"\0", b" ")
+                entry = self._last.get(key)
+                if entry is None or (cmd and cmd != entry[2]):
+                    # new, or exec'd since (a child seen between its fork and its exec)
                     r = role(cmd.decode(errors="replace").strip())
-                    self._last[key] = [0, r]
+                    if entry is not None:
+                        self.starts[entry[1]] -= 1
+                    entry = self._last[key] = [entry[0] if entry else 0, r, cmd]
                     self.starts[r] += 1
-                entry = self._last[key]
                 self.cpu[entry[1]] += cpu - entry[0]
                 entry[0] = cpu
             except (OSError, IndexError, ValueError):

@@ -13,7 +13,9 @@ the ratio waitset/executor measured in the same run. Run in the project env:
 ``--primitives``: thread CPU per call in this process (time.thread_time_ns) of a take that finds
 nothing and of a take with a message queued (raw bytes vs a built JointState), of one WaitSet
 wait (clear, add, wait(0)), and of publish_raw of a 7-joint JointState at 1 kHz with 0..3 reliable
-reader processes (each reader costs the writer's thread a shared-memory push and a wake-up).
+reader processes (each reader costs the writer's thread a shared-memory push and a wake-up), and
+with 0 readers back to back: paced at 1 kHz the same call costs 4-10x more (cold caches after each
+sleep, as in every 1 kHz node here).
 Every process gets ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST and a private ROS_DOMAIN_ID.
 """
 from __future__ import annotations
@@ -227,6 +229,13 @@ def primitives(domain: int, seconds: float = 3.0) -> None:
                     time.sleep(gap)
             print(f"publish_raw (7-joint JointState, 1 kHz) with {k} reliable reader process(es):"
                   f" {cpu / n / 1e3:6.1f} us per call")
+            if k == 0:   # the same calls back to back: the difference is the cold-cache cost
+                t = tt()
+                for _ in range(n):
+                    with impl:
+                        impl.publish_raw(raw)
+                print(f"publish_raw with 0 readers, {n} calls back to back (warm caches):"
+                      f" {(tt() - t) / n / 1e3:6.1f} us per call")
     finally:
         for r in readers:
             r.kill()

@@ -1,9 +1,12 @@
 """RobotModel: FK, J, dJ/dq, J+ and P on the SIA10F URDF (planar reduced and full 7-DoF)."""
+import warnings
+
 import numpy as np
 import pytest
 
 import stiffness_description as sd
 from nullspace_stiffness_controller.core import planar_chain
+from nullspace_stiffness_controller.core import robot_model as rm
 from nullspace_stiffness_controller.core.robot_model import RobotModel, RobotModelError
 
 CASE1 = sd.case("p1_case1")          # P1 Table I CASE#1 (SI)
@@ -103,6 +106,104 @@ def test_pinv_at_singularity_is_finite_and_bounded(planar):
     assert np.linalg.norm(Jp, 2) <= 1.0 / (2 * np.sqrt(planar.damping)) + 1e-9
     assert np.all(np.isfinite(planar.pinv(np.zeros((2, 3)))))
     assert np.all(planar.pinv(np.full((2, 3), np.nan)) == 0.0)
+
+
+# 3 x 7 and 6 x 7 J of the full SIA10F: sigma_min 0.157 and 0.128 m/rad at Q_REGULAR; Q_SINGULAR
+# (joints e, u, r, b at 0 rad) is rank 2 (3 x 7) and rank 4 (6 x 7)
+Q_REGULAR = np.array([0.3, 0.5, -0.4, -1.0, 0.6, 0.8, -0.2])
+Q_SINGULAR = np.array([0.3, 0.5, 0.0, 0.0, 0.0, 0.0, -0.2])
+
+
+@pytest.fixture(scope="module", params=FULL_AXES, ids=["3x7", "6x7"])
+def full(request):
+    return RobotModel.from_robot("sia10f", task_axes=request.param)
+
+
+def _damped_reference(model, J):
+    """J^T (J J^T + lambda^2 I)^-1 from the SVD of J, V diag(sigma / (sigma^2 + lambda^2)) U^T,
+    with lambda^2 = damping (1 - (sigma_min / threshold)^2) below the threshold, else 0."""
+    U, s, Vt = np.linalg.svd(J, full_matrices=False)
+    lam2 = 0.0
+    if s[-1] < model.singular_threshold:
+        lam2 = model.damping * (1.0 - (s[-1] / model.singular_threshold) ** 2)
+    return Vt.T @ np.diag(s / (s ** 2 + lam2)) @ U.T, lam2
+
+
+def test_eigvalsh_gufunc_is_ascending_like_dsyev():
+    # pinv takes sigma_min^2 = w[0]: the gufunc must return the eigenvalues ascending (as dsyev)
+    rng = np.random.default_rng(11)
+    for m in (1, 2, 3, 6):
+        Q, _ = np.linalg.qr(rng.normal(size=(m, m)))
+        w_true = np.array([5.0, 3.0, 1.0, 0.2, 1e-9, 0.0][:m])      # descending on purpose
+        A = Q @ np.diag(w_true) @ Q.T
+        w = rm._eigvalsh(A)
+        assert np.all(np.diff(w) >= 0.0)
+        np.testing.assert_allclose(w, np.sort(w_true), rtol=0, atol=1e-14)
+        np.testing.assert_array_equal(w, np.linalg.eigvalsh(A))
+
+
+def test_pinv_full_arm_is_moore_penrose_away_from_singularity(full):
+    checked = 0
+    for q in [Q_REGULAR] + [_random_q(full) for _ in range(50)]:
+        J = full.jacobian(q)
+        s = np.linalg.svd(J, compute_uv=False)
+        if s[-1] < 2 * full.singular_threshold:
+            continue
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            Jp = full.pinv(J)
+        # normal equations: error ~ eps cond(J)^2 ||J+|| (2e-14 at Q_REGULAR, tol 4e-12 there)
+        tol = 10 * np.finfo(float).eps * (s[0] / s[-1]) ** 2 / s[-1]
+        np.testing.assert_allclose(Jp, np.linalg.pinv(J), rtol=0, atol=tol)
+        np.testing.assert_allclose(J @ Jp, np.eye(full.m), rtol=0, atol=1e-12)
+        checked += 1
+    assert checked >= 10
+
+
+@pytest.mark.parametrize("t", [0.0, 1e-4, 1e-3, 3e-3, 1e-2, 3e-2])
+def test_pinv_full_arm_damped_near_singularity(full, t):
+    # from the exact singularity (t = 0, lambda^2 = damping) towards sigma_min ~ threshold / 2
+    J = full.jacobian(Q_SINGULAR + t * (Q_REGULAR - Q_SINGULAR))
+    ref, lam2 = _damped_reference(full, J)
+    assert lam2 > 0.0                              # the damped branch of the docstring
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        Jp = full.pinv(J)
+    assert Jp.shape == (full.n, full.m) and np.all(np.isfinite(Jp))
+    norm = np.linalg.norm(Jp, 2)
+    assert norm <= 1.0 / (2.0 * np.sqrt(lam2)) * (1 + 1e-9)      # ||J+|| <= 1 / (2 lambda)
+    # the damped least-squares inverse itself (cond(J J^T + lambda^2 I) up to 4e6: rel 1e-8)
+    assert np.linalg.norm(Jp - ref, 2) <= 1e-8 * np.linalg.norm(ref, 2)
+
+
+def test_pinv_without_damping_at_singularity_falls_back_to_svd_pinv():
+    # damping = 0 (pinv_damping may be 0): J J^T is singular, the solve fails -> np.linalg.pinv
+    for axes in FULL_AXES:
+        model = RobotModel.from_robot("sia10f", task_axes=axes, damping=0.0)
+        for J in (model.jacobian(Q_SINGULAR), np.zeros((model.m, model.n))):
+            with warnings.catch_warnings():
+                warnings.simplefilter("error")
+                Jp = model.pinv(J)
+            np.testing.assert_array_equal(Jp, np.linalg.pinv(J, rcond=1e-12))
+
+
+@pytest.mark.parametrize("bad", ["nan", "one_nan", "inf", "one_inf", "minus_inf"])
+def test_pinv_non_finite_jacobian_gives_zeros(full, bad):
+    J = full.jacobian(Q_REGULAR).copy()
+    if bad == "nan":
+        J[:] = np.nan
+    elif bad == "one_nan":
+        J[-1, 2] = np.nan
+    elif bad == "inf":
+        J[:] = np.inf
+    elif bad == "one_inf":
+        J[0, 4] = np.inf
+    else:
+        J[1, 0] = -np.inf
+    with np.errstate(all="ignore"):     # inf * 0 in J J^T, inf in LAPACK: numpy may warn
+        Jp = full.pinv(J)
+    assert Jp.shape == (full.n, full.m)
+    assert np.all(Jp == 0.0)
 
 
 def test_task_error_with_rotation_is_zero_at_own_pose_and_small_rotation():

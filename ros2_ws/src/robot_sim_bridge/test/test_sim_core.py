@@ -197,3 +197,43 @@ def test_a_far_command_never_makes_a_joint_exceed_its_speed_limit(joint):
           f"{sim.velocity_limit[joint]:.3f}")
     assert np.all(peak < sim.velocity_limit)
     assert sim.q[joint] == pytest.approx(target[joint], abs=1e-6)
+
+
+def _drive(sim, prepare: bool) -> list[np.ndarray]:
+    """500 steps under changing commands, a wrench set and cleared between ``prepare()`` and
+    its step, a tcp-frame torque, a lock and a reset: the states after every step."""
+    q0 = planar_q(CASE2.q_start)
+    out = []
+    for k in range(500):
+        if prepare:
+            sim.prepare()
+        if k == 50:
+            sim.set_wrench([74.0, 0.0, 0.0], [0.0, 0.0, 0.0])   # loaded after the prepare
+        if k == 150:
+            sim.set_wrench([0.0, 0.0, 0.0], [0.0, 0.0, 0.0])
+        if k == 200:
+            sim.set_wrench([0.0, 20.0, 0.0], [0.0, 0.0, 1.5], frame="tcp")
+        if k == 300:
+            sim.lock(ACTIVE[0])
+        if k == 400:
+            sim.reset(q0 + 0.01)                            # a new state after the prepare
+        sim.set_command(q0 + 0.05 * np.sin(0.02 * k), np.full(sim.n, 0.1 * np.cos(0.02 * k)))
+        sim.step()
+        out.append(np.concatenate([sim.q, sim.qd, sim.tau, sim.tcp_position]))
+    return out
+
+
+def test_prepare_ahead_gives_the_same_steps_to_the_bit():
+    """SimCore.prepare() (what a lock-stepped loop evaluates while it waits for the command)
+    changes no number of any step: exact equality over 500 steps with loads and a reset."""
+    q0 = planar_q(CASE2.q_start)
+    plain, ahead = make_sim(q0), make_sim(q0)
+    try:
+        a, b = _drive(plain, prepare=False), _drive(ahead, prepare=True)
+        assert len(a) == len(b) == 500
+        for k, (x, y) in enumerate(zip(a, b)):
+            assert np.array_equal(x, y), (k, np.abs(x - y).max())
+        assert np.abs(a[199][:7] - a[49][:7]).max() > 1e-4    # the loads moved the arm
+    finally:
+        plain.close()
+        ahead.close()

@@ -24,13 +24,29 @@ from typing import Sequence
 
 import numpy as np
 import pinocchio as pin
-from scipy.linalg import lapack
 
 from .jacobian_derivatives import DerivativePlan, JacobianDerivatives, derivative_tensor
+
+try:  # numpy's own LAPACK gufuncs behind np.linalg.eigvalsh / solve, without their ~4-6 us of
+    # Python wrapper per call; they return NaN (no exception) where LAPACK fails
+    from numpy.linalg._umath_linalg import eigvalsh_lo as _eigvalsh, solve as _solve
+except ImportError:  # pragma: no cover - another numpy layout
+    def _eigvalsh(a: np.ndarray) -> np.ndarray:
+        try:
+            return np.linalg.eigvalsh(a)
+        except np.linalg.LinAlgError:
+            return np.full(a.shape[-1], np.nan)
+
+    def _solve(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        try:
+            return np.linalg.solve(a, b)
+        except np.linalg.LinAlgError:
+            return np.full(b.shape, np.nan)
 
 AXIS_ROWS = {"x": 0, "y": 1, "z": 2, "rx": 3, "ry": 4, "rz": 5}
 ROTATION_AXES = ("rx", "ry", "rz")
 _LWA = pin.LOCAL_WORLD_ALIGNED
+_EPS = float(np.finfo(float).eps)   # 2.2e-16, machine epsilon of float64
 
 
 class RobotModelError(ValueError):
@@ -224,20 +240,32 @@ class RobotModel:
         lambda^2 = 0 while the smallest singular value sigma_min >= singular_threshold (J+ is then the
         exact Moore-Penrose inverse of eq 7), and lambda^2 = damping * (1 - (sigma_min/threshold)^2)
         below it (Nakamura & Hanafusa), so ||J+|| stays below 1/(2 lambda) at a singularity. A
-        non-finite J gives J+ = 0 (no motion). LAPACK dsyev/dposv: ~3 us for a 3 x 7 J.
+        non-finite J gives J+ = 0 (no motion).
+
+        sigma_min^2 = w_1 [m^2], the smallest eigenvalue of J J^T, from numpy's eigvalsh gufunc
+        (LAPACK syevd, eigenvalues ascending: w_1 <= ... <= w_m); X = (J J^T + lambda^2 I)^-1 J
+        from its solve gufunc (LAPACK gesv), J+ = X^T. The solve counts as failed, and J+ falls
+        back to np.linalg.pinv (SVD, rcond 1e-12), when J J^T + lambda^2 I is not numerically
+        positive definite, w_1 + lambda^2 <= m eps w_m (only with damping = 0 at a singularity),
+        or when LAPACK breaks down (the gufunc then returns NaN). An inf in J may make numpy warn
+        (RuntimeWarning from the gufunc); J+ is 0 all the same. numpy only: ~6 us for a 3 x 7 J,
+        ~9 us for 6 x 7.
         """
         JJt = np.dot(J, J.T)
-        w, _, info = lapack.dsyev(JJt, compute_v=0)
-        if info != 0 or not math.isfinite(w[0]):
-            return np.zeros((J.shape[1], J.shape[0]))
+        w = _eigvalsh(JJt)
+        w0, w_max = w.item(0), w.item(-1)          # Python floats [m^2]; NaN for a non-finite J
         eps2 = self.singular_threshold ** 2
-        if w[0] < eps2:
-            lam2 = self.damping * (1.0 - max(w[0], 0.0) / eps2)
+        lam2 = 0.0
+        if w0 < eps2:
+            lam2 = self.damping * (1.0 - max(w0, 0.0) / eps2)
             JJt = JJt + lam2 * self._eye_m if J.shape[0] == self.m else JJt + lam2 * np.eye(J.shape[0])
-        _, X, info = lapack.dposv(JJt, J)
-        if info != 0:
-            return np.linalg.pinv(J, rcond=1e-12)
-        return X.T
+        if w0 + lam2 > w.shape[0] * _EPS * w_max:  # positive definite (False for any NaN)
+            X = _solve(JJt, J)
+            if math.isfinite(X.item(0)):           # a failed gesv fills X with NaN
+                return X.T
+        if not (math.isfinite(w0) and math.isfinite(w_max) and np.isfinite(J).all()):
+            return np.zeros((J.shape[1], J.shape[0]))
+        return np.linalg.pinv(J, rcond=1e-12)
 
     def nullspace_projector(self, q) -> np.ndarray:
         """P = I - J+ J (n x n), projects a joint step onto the self-motion of the task."""

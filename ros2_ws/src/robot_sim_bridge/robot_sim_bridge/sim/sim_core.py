@@ -4,7 +4,9 @@
 Each ``step()``:
   1. reads q, qd and the tcp pose (cached from the end of the previous step);
   2. evaluates the mass matrix M(q), the bias h = ID(q, qd, 0), the gravity torque
-     tau_g = ID(q, 0, 0) and, when a wrench is applied, tau_ext = J_v^T f + J_w^T m at the tcp;
+     tau_g = ID(q, 0, 0) and, when a wrench is applied, tau_ext = J_v^T f + J_w^T m at the tcp
+     (M, h, tau_g and J depend on the state only: ``prepare()`` evaluates them ahead, while a
+     lock-stepped loop waits for its command, and ``step()`` then uses them);
   3. moves the servo set-points q_servo toward the commanded positions q_cmd at most
      ``servo_speed`` dt per step (rad; servo_speed = SERVO_SPEED_FRACTION x the joint's
      velocity limit, rad/s: no command makes a joint exceed its speed limit),
@@ -73,6 +75,9 @@ class SimCore:
         self.before_step = None
         self.time = 0.0
         self.steps = 0
+        #: +1 at every new state (step, reset): what ``prepare()``'s terms were evaluated at
+        self._state_version = 0
+        self._prepared = None
         self.reset(np.zeros(n))
 
     # --- model ------------------------------------------------------------------------------
@@ -145,6 +150,7 @@ class SimCore:
         # index 0/1: centre of mass pose (double precision); the tcp link's COM is its origin.
         self.tcp_position = np.array(link[0])
         self.tcp_orientation = np.array(link[1])  # quaternion x, y, z, w
+        self._state_version += 1
 
     def tcp_rotation(self) -> np.ndarray:
         """Rotation matrix (3, 3) of the tcp frame in base axes."""
@@ -201,24 +207,48 @@ class SimCore:
             self._plain_flag = not (p.backlash.any() or p.friction.any())
         return self._plain_flag
 
-    def step(self) -> None:
-        """Advance the simulation by ``dt``."""
-        if self.before_step is not None:
-            self.before_step(self)
-        c, body, q, qd, n, dt = self.client, self.body, self.q, self.qd, self.n, self.dt
-        zeros = self._zeros
+    def _state_terms(self, jacobian: bool) -> tuple:
+        """(version, M (n, n) kg m^2, tau_g = ID(q, 0, 0) N m, h = ID(q, qd, 0) N m, and the tcp
+        Jacobian lists (J_v, J_w) or None) at the current state: PyBullet's model only."""
+        c, body, zeros = self.client, self.body, self._zeros
         q_list, qd_list = self._q_list, self._qd_list
         M = np.array(pb.calculateMassMatrix(body, q_list, physicsClientId=c))
         tau_g = np.array(pb.calculateInverseDynamics(body, q_list, zeros, zeros,
                                                      physicsClientId=c))
         h = np.array(pb.calculateInverseDynamics(body, q_list, qd_list, zeros,
                                                  physicsClientId=c)) if any(qd_list) else tau_g
+        return self._state_version, M, tau_g, h, self._jacobian() if jacobian else None
+
+    def _jacobian(self) -> tuple:
+        """PyBullet's (J_v, J_w) of the tcp origin at the current q, as nested lists (3 x n)."""
+        return pb.calculateJacobian(self.body, self.tool_index, self._origin, self._q_list,
+                                    self._zeros, self._zeros, physicsClientId=self.client)
+
+    def _loaded(self) -> bool:
+        return bool(self.force.any() or self.torque.any())
+
+    def prepare(self) -> None:
+        """Evaluate the state-only terms of the next ``step()`` now (M, tau_g, h and, while a
+        wrench is set, the tcp Jacobian), e.g. while a lock-stepped loop waits for the command
+        of this state. ``step()`` uses them only if the state is still the one they were
+        evaluated at (a reset in between discards them), so the step is the same to the bit
+        with or without it; a wrench set in between gets its Jacobian in the step."""
+        self._prepared = self._state_terms(self._loaded())
+
+    def step(self) -> None:
+        """Advance the simulation by ``dt``."""
+        if self.before_step is not None:
+            self.before_step(self)
+        c, body, q, qd, dt = self.client, self.body, self.q, self.qd, self.dt
         force, torque = self.applied_wrench()
         torque_list = torque.tolist()
         loaded = any(force.tolist()) or any(torque_list)
+        terms, self._prepared = self._prepared, None
+        if terms is None or terms[0] != self._state_version:
+            terms = self._state_terms(loaded)
+        _, M, tau_g, h, jac = terms
         if loaded:
-            jv, jw = pb.calculateJacobian(body, self.tool_index, self._origin, q_list, zeros,
-                                          zeros, physicsClientId=c)
+            jv, jw = self._jacobian() if jac is None else jac
             tau_ext = force @ np.array(jv)
             if any(torque_list):
                 tau_ext = tau_ext + torque @ np.array(jw)

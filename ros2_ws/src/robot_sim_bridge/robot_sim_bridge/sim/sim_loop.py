@@ -5,7 +5,9 @@
   1. snapshot the state at t and hand it to ``publish`` (the node's pre-built messages);
   2. ``poll(0)``: take every input queued since the last cycle (the node's WaitSet drain,
      which calls ``submit`` / ``answer_rejected``); bounded work per cycle;
-  3. in lock-step mode, until the command stamped t has arrived, ``poll(remaining)`` (or, with
+  3. in lock-step mode, ``SimCore.prepare()`` (the step's state-only terms: M, h, tau_g, J)
+     while the controller computes, then, until the command stamped t has arrived,
+     ``poll(remaining)`` (or, with
      no ``poll``, wait on the gate for another thread's ``submit``), at most
      ``lockstep_timeout`` wall seconds; an expired wait is counted (``gate.timeouts``); step 2
      is then skipped (the first ``poll(remaining)`` drains the queue before it blocks);
@@ -185,6 +187,8 @@ class SimLoop:
             times.append(clock())
             self.publish(snap)
             if lockstep:
+                with self.mutex:                 # off the critical path: the answer is due
+                    self.sim.prepare()
                 self._wait_for_answer()          # drains the queue first, then blocks
             elif self.poll is not None:
                 self.poll(0.0)

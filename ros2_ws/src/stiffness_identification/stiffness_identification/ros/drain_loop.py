@@ -18,7 +18,8 @@ from the publication sequence numbers (consecutive per writer):
 
 so a sample that arrives late (a reliable repair after newer ones) is not counted lost. A
 sequence number below the span's first one (a new writer, e.g. a restarted bridge) starts a new
-span. Exact with one publisher per topic (the bridge's streams); meaningless with several.
+span. Exact with one publisher per topic (the bridge's streams); meaningless with several, and
+for a KEEP_LAST 1 topic read for its newest value only (``add(..., count_loss=False)``: /clock).
 Handlers run on the loop thread: they must be short (append to buffers, enqueue); heavy work
 belongs elsewhere. Subscriptions may be added while the loop runs (the wait set is rebuilt).
 """
@@ -52,6 +53,7 @@ class _Drained:
     msg_type: Any
     raw: bool
     handler: Callable[[list], None]
+    count_loss: bool = True        # False: no sequence numbers kept, never reported lost
     taken: int = 0
     lost_before: int = 0           # lost in the spans of earlier writers
     first_seq: int | None = None   # the current writer's span (see the module docstring)
@@ -101,13 +103,14 @@ class DrainLoop(threading.Thread):
         self.group = NeverExecuteGroup()
 
     def add(self, node, msg_type, topic: str, qos, handler: Callable[[list], None],
-            raw: bool = False):
+            raw: bool = False, count_loss: bool = True):
         """Subscribe ``topic`` (never executed); ``handler(batch)`` gets a list of taken items:
-        ``(bytes, info)`` pairs when ``raw``, else ``(msg, info)`` pairs."""
+        ``(bytes, info)`` pairs when ``raw``, else ``(msg, info)`` pairs. ``count_loss``
+        False: a topic of which only the newest message matters (no loss is counted)."""
         sub = node.create_subscription(msg_type, topic, lambda _m: None, qos, raw=raw,
                                        callback_group=self.group)
         with self._lock:
-            self._entries[topic] = _Drained(sub, msg_type, raw, handler)
+            self._entries[topic] = _Drained(sub, msg_type, raw, handler, bool(count_loss))
             self._changed = True
         return sub
 
@@ -117,9 +120,10 @@ class DrainLoop(threading.Thread):
             return {t: e.taken for t, e in self._entries.items()}
 
     def lost(self) -> dict[str, int]:
-        """Messages lost per topic so far (gaps in the publication sequence numbers)."""
+        """Messages lost per topic so far (gaps in the publication sequence numbers); the
+        topics added with ``count_loss`` False are not listed."""
         with self._lock:
-            return {t: e.lost for t, e in self._entries.items()}
+            return {t: e.lost for t, e in self._entries.items() if e.count_loss}
 
     def subscriptions(self) -> list:
         with self._lock:
@@ -143,13 +147,14 @@ class DrainLoop(threading.Thread):
         batch = []
         take = entry.sub.handle.take_message
         count, gaps, gap_seq = entry.count_seq, 0, 0
+        counted = entry.count_loss
         with entry.sub.handle:
             for _ in range(self.max_batch):
                 item = take(entry.msg_type, entry.raw)
                 if item is None:
                     break
                 batch.append(item)
-                seq = item[1].get("publication_sequence_number")
+                seq = counted and item[1].get("publication_sequence_number")
                 if seq:
                     gap = count(seq)
                     if gap:

@@ -8,9 +8,10 @@ Three methods (maths in static_fit, column/wavelet_filter, online_rls; procedure
 3. services ``online/start`` / ``online/stop`` (std_srvs/Trigger): a rotating/alternating force
    and RLS with forgetting, K_x(t) published at online_publish_rate (online_rls).
 Every result is published on ``stiffness_estimate``; a refused one has valid=false and a reason.
-Threads: the 1 kHz topics are drained in batches by the rig's loop thread (ros_rig, drain_loop),
-never by an executor; the node itself (parameters, /clock under use_sim_time, timers,
-publishers) spins on a SingleThreadedExecutor; the services live on a companion node
+Threads: the 1 kHz topics, /clock under use_sim_time (polled_clock) and the repeated excitation
+are handled in batches by the rig's loop thread (ros_rig, drain_loop), never by an executor; the
+node itself (parameters, the online estimate timer, publishers) spins on a
+SingleThreadedExecutor; the services live on a companion node
 ``<name>_services`` (same namespace, no parameters) spun by a MultiThreadedExecutor, so a long
 procedure blocks only its service thread while it waits on the ROS clock. (One node on a
 MultiThreadedExecutor was tried first: rclpy's costs several times more CPU per message and dropped

@@ -13,8 +13,11 @@ measure a plateau again rather than average a window that lost its samples.
 Each buffer keeps ``buffer_time`` s of robot time (and at most ``MAX_STREAM_RATE`` samples per
 s of it), so the node's memory is flat once they are full (sample_buffer).
 Publishes ``external_wrench`` (frame ``wrench_frame``) at ``wrench_rate`` (ROS time) while a
-procedure owns the excitation -- the timer is cancelled while no excitation is set, so an idle
-node has no 1 kHz or 200 Hz executor work -- and calls the bridge's ``zero_sensor``. Waits are
+procedure owns the excitation, from a hook of the same drain loop (once per wake when at least
+1/wrench_rate s of ROS time passed since the last one: no executor timer, an idle node publishes
+nothing), and calls the bridge's ``zero_sensor``. Under use_sim_time the node's clock is also
+fed by the drain loop (polled_clock: /clock taken with the streams, not dispatched by the
+executor). Waits are
 on the node's ROS clock (sim time under use_sim_time) or on conditions over the buffers
 (stamps), guarded by wall-clock watchdogs that count only the time this process was awake
 (awake_timer), so a stopped bridge gives a reason instead of a hang and a starved or paused
@@ -37,9 +40,11 @@ from stiffness_msgs.msg import ControllerState
 
 from ..bags.cdr_fields import JointPositions, stamped_vectors
 from ..identification.procedures import ProcedureError
+from ..identification.repeat_schedule import repeat_due
 from ..identification.sample_buffer import StampedSeries
 from .awake_timer import AwakeTimer
 from .drain_loop import DrainLoop
+from .polled_clock import PolledClock
 
 AXIS_INDEX = {"x": 0, "y": 1, "z": 2}
 #: Depth of the 1 kHz subscriptions (messages): >> rate * drain interval.
@@ -89,9 +94,11 @@ class BridgeRig:
         self.loop.add(node, WrenchStamped, "applied_wrench", STREAM_QOS, self._on_applied, raw=True)
         self.loop.add(node, JointState, "joint_states", STREAM_QOS, self._on_joints, raw=True)
         self.loop.add(node, ControllerState, "controller_state", 100, self._on_controller)
-        self.timer = node.create_timer(1.0 / wrench_rate, self._publish_target,
-                                       callback_group=callback_group)
-        self.timer.cancel()
+        self.clock = PolledClock(node, self.loop)
+        self.wrench_period = 1.0 / float(wrench_rate)
+        self._next_publish = -np.inf      # ROS time (s) from which the target is due again
+        self.republished = 0
+        self.loop.hooks.append(self._publish_target)
         self.loop.start()
 
     def close(self) -> None:
@@ -220,35 +227,39 @@ class BridgeRig:
         self.pub.publish(msg)
 
     def _publish_target(self) -> None:
-        target = self._target
-        if target is None:
-            return
-        self._publish(target(self.now()) if callable(target) else target)
+        """Drain-loop hook: the excitation again when due (repeat_schedule: once per
+        1/wrench_rate s of ROS time at most, once per wake at most)."""
+        with self._target_lock:
+            target = self._target
+            if target is None:
+                return
+            now = self.now()
+            send, self._next_publish = repeat_due(now, self._next_publish, self.wrench_period)
+            if not send:
+                return
+            # under the lock: a release() meanwhile cannot be overtaken by an older force
+            self._publish(target(now) if callable(target) else target)
+            self.republished += 1
 
-    def _set_target(self, target) -> None:
-        """The excitation the timer repeats (None: none, the timer is cancelled)."""
+    def _set_target(self, target, first) -> None:
+        """The excitation the drain-loop hook repeats (None: none), and its ``first`` force
+        (N) published at once, under the same lock as the hook's (so no older force follows
+        it); the next one is due a period later."""
         with self._target_lock:
             self._target = target
-            if target is None:
-                self.timer.cancel()
-            elif self.timer.is_canceled():
-                self.timer.reset()
-                executor = self.node.executor   # wake it: its wait may predate the reset
-                if executor is not None and hasattr(executor, "wake"):
-                    executor.wake()
+            self._next_publish = self.now() + self.wrench_period
+            self._publish(first)
 
     def set_excitation(self, pattern: Callable[[float], np.ndarray]) -> None:
         """Publish pattern(t) (N) at wrench_rate from now on (online excitation)."""
-        self._set_target(pattern)
-        self._publish(pattern(self.now()))
+        self._set_target(pattern, pattern(self.now()))
 
     def apply(self, force, timeout: float = 10.0) -> float:
         """Apply a constant force and wait until applied_wrench reports it; returns that stamp.
         ``timeout``: wall s of this process being awake (AwakeTimer) without that report."""
         force = np.asarray(force, dtype=float)
-        self._set_target(force)
         t_sent = self.now()
-        self._publish(force)
+        self._set_target(force, force)
         waited = AwakeTimer(timeout)
         tol = 1e-6 * max(1.0, float(np.abs(force).max()))
         while not waited.expired():
@@ -267,8 +278,7 @@ class BridgeRig:
 
     def release(self) -> None:
         """Zero force and stop publishing the excitation."""
-        self._set_target(None)
-        self._publish(np.zeros(self.m))
+        self._set_target(None, np.zeros(self.m))
 
     def zero_sensor(self, timeout: float = 5.0) -> tuple[bool, str]:
         if not self.zero_client.wait_for_service(timeout_sec=timeout):

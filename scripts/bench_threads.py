@@ -32,7 +32,11 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 TICK = os.sysconf("SC_CLK_TCK")
-NODES = ("sim_bridge", "nullspace_controller", "stiffness_identifier", "bag_recorder")
+#: the node executables of the cases' graphs (P3's has vsa_plan_controller instead of
+#: nullspace_controller): each graph has four of them
+NODES = ("sim_bridge", "nullspace_controller", "vsa_plan_controller", "stiffness_identifier",
+         "bag_recorder")
+GRAPH_SIZE = 4
 
 
 def find_nodes(parent_env_marker: str) -> dict[str, int]:
@@ -88,16 +92,17 @@ def main() -> int:
     out = Path(tempfile.mkdtemp(prefix="bench_threads_"))
     marker = f"NSC_BENCH_THREADS={os.getpid()}"
     env = dict(os.environ, NSC_BENCH_THREADS=str(os.getpid()))
-    job = subprocess.Popen([sys.executable, str(ROOT / "scripts" / "run_experiment.py"), "--short",
-                            "--no-progress", "--out", str(out), *args.job_args],
+    # the job's own arguments first: a --case must lead (run_experiment.py dispatches on it)
+    job = subprocess.Popen([sys.executable, str(ROOT / "scripts" / "run_experiment.py"),
+                            *args.job_args, "--short", "--no-progress", "--out", str(out)],
                            env=env, stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
     t_end = time.monotonic() + 120.0
     nodes = {}
-    while len(nodes) < len(NODES) and time.monotonic() < t_end and job.poll() is None:
+    while len(nodes) < GRAPH_SIZE and time.monotonic() < t_end and job.poll() is None:
         time.sleep(0.2)
         nodes = find_nodes(marker)
-    if len(nodes) < len(NODES):
-        print(f"only {sorted(nodes)} of {NODES} appeared", file=sys.stderr)
+    if len(nodes) < GRAPH_SIZE:
+        print(f"only {sorted(nodes)} of {GRAPH_SIZE} of {NODES} appeared", file=sys.stderr)
         job.kill()
         return 1
     time.sleep(args.warmup)
@@ -108,7 +113,7 @@ def main() -> int:
     window = time.monotonic() - t0
     print(f"CPU % of one core per thread, {window:.1f} s window after {args.warmup:g} s "
           f"(load average {os.getloadavg()[0]:.2f})")
-    for n in NODES:
+    for n in (n for n in NODES if n in nodes):
         delta = {k: v - before[n].get(k, 0) for k, v in after[n].items()}
         total = 100.0 * sum(delta.values()) / TICK / window
         parts = ", ".join(f"{k} {100.0 * v / TICK / window:.1f}" for k, v in

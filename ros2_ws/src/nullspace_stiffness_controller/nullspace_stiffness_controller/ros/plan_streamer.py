@@ -28,6 +28,7 @@ DISABLED while held; stiffness_desired = C_x(t)^-1 of the plan, stiffness_model 
 arm's (J (K_q + dg/dq)^-1 J^T)^-1 at the commanded q [N/m] ("loaded": gravity stiffness
 included; under either compliance_model).
 Service ``plan/resume`` (std_srvs/Trigger) leaves a pause (refused, with the reason, otherwise).
+Under use_sim_time the node clock follows the joint_states stamps (stamp_clock), not /clock.
 """
 from __future__ import annotations
 
@@ -51,6 +52,7 @@ from ..runtime.plan_stream_params import SCHEMA
 from ..runtime.vsa_case import build_vsa_case
 from .polled_subscription import PolledSubscription
 from .spin import spin_node
+from .stamp_clock import StampClock
 
 READY = "vsa_plan_controller ready"
 MODEL_TEXT = {
@@ -94,6 +96,9 @@ class VsaPlanController(Node):
         self.cmd_pub = self.create_publisher(JointState, "joint_commands", qos)
         self.state_pub = self.create_publisher(ControllerState, "controller_state", 10)
         self.js = PolledSubscription(self, JointState, "joint_states", qos)
+        # under sim time the node clock from the joint_states stamps: no /clock callbacks in the
+        # executor (~0.5 ms of CPU each at 100 Hz, for a clock this node never reads)
+        self.stamp_clock = StampClock(self) if self.get_parameter("use_sim_time").value else None
         self.create_service(Trigger, "plan/resume", self._on_resume)
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._loop, name="plan_stream", daemon=True)
@@ -141,6 +146,8 @@ class VsaPlanController(Node):
                                    throttle_duration_sec=1.0)
             return
         ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+        if self.stamp_clock is not None:
+            self.stamp_clock.advance(msg.header.stamp.sec, msg.header.stamp.nanosec)
         tau = ns * 1e-9
         with self.lock:
             if self.stream.phase == "waiting":

@@ -151,3 +151,52 @@ class JointStateWriter:
         view[self._pos] = memoryview(np.ascontiguousarray(position, dtype="<f8")).cast("B")
         view[self._vel] = memoryview(np.ascontiguousarray(velocity, dtype="<f8")).cast("B")
         return bytes(self._buf)
+
+
+class EffortWriter:
+    """A JointState of fixed ``names`` carrying only ``effort`` (n float64; position and
+    velocity empty), serialized once: :meth:`fill` patches the stamp and the efforts (e.g. the
+    VSA stiffness commands, N m/rad) and returns the bytes to publish. Layout after the names:
+    position count 0, velocity count 0 (uint32 each), effort count n, then n float64
+    (8-aligned), the end of the message."""
+
+    def __init__(self, template: bytes, n: int, offset: int):
+        self._buf = bytearray(template)
+        self._view = memoryview(self._buf)
+        self._eff = slice(offset, offset + 8 * n)
+
+    @classmethod
+    def build(cls, names) -> "EffortWriter | None":
+        """The writer for ``names``, or None if rclpy's serialization is not the layout
+        expected (checked against serialize_message / deserialize_message)."""
+        from rclpy.serialization import deserialize_message, serialize_message
+        from sensor_msgs.msg import JointState
+
+        n = len(names)
+        msg = JointState()
+        msg.name = list(names)
+        msg.effort = [0.0] * n
+        template = serialize_message(msg)
+        if n == 0 or read_joint_state(template) is None:
+            return None
+        cache: dict = {}
+        read_joint_state(template, cache)               # its names end: cache[_LAST][1]
+        names_end = cache[_LAST][1]
+        offset = _align(names_end + 12, 8)
+        end = offset + 8 * n
+        if len(template) < end or _U32.unpack_from(template, names_end + 8)[0] != n:
+            return None
+        writer = cls(template[:end], n, offset)
+        e = np.arange(1.0, n + 1.0) * 0.375
+        got = deserialize_message(writer.fill(123, 456789, e), JointState)
+        if (got.header.stamp.sec != 123 or got.header.stamp.nanosec != 456789 or
+                list(got.name) != list(names) or list(got.effort) != e.tolist() or
+                len(got.position) != 0 or len(got.velocity) != 0):
+            return None
+        return writer
+
+    def fill(self, sec: int, nanosec: int, effort: np.ndarray) -> bytes:
+        """The serialized message: stamp (s, ns) and the efforts (n,)."""
+        _STAMP.pack_into(self._buf, 4, sec, nanosec)
+        self._view[self._eff] = memoryview(np.ascontiguousarray(effort, dtype="<f8")).cast("B")
+        return bytes(self._buf)

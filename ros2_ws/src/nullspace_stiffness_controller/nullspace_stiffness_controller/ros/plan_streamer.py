@@ -28,7 +28,9 @@ DISABLED while held; stiffness_desired = C_x(t)^-1 of the plan, stiffness_model 
 arm's (J (K_q + dg/dq)^-1 J^T)^-1 at the commanded q [N/m] ("loaded": gravity stiffness
 included; under either compliance_model).
 Service ``plan/resume`` (std_srvs/Trigger) leaves a pause (refused, with the reason, otherwise).
-Under use_sim_time the node clock follows the joint_states stamps (stamp_clock), not /clock.
+I/O as the main controller's (issue 12): joint_states taken raw and parsed (joint_state_cdr), both
+commands pre-serialized (names once, stamp and arrays patched) and sent with publish_raw, and,
+under use_sim_time, the node clock set from the joint_states stamps (stamp_clock), not /clock.
 """
 from __future__ import annotations
 
@@ -40,6 +42,7 @@ import time
 import numpy as np
 from rclpy.node import Node
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 from stiffness_msgs.msg import ControllerState, StiffnessMatrix
@@ -50,6 +53,7 @@ from ..runtime.dynamic_lead import DynamicLead
 from ..runtime.plan_stream import PlanStream, StreamTiming, build_knots
 from ..runtime.plan_stream_params import SCHEMA
 from ..runtime.vsa_case import build_vsa_case
+from .joint_state_cdr import EffortWriter, JointStateWriter, read_joint_state
 from .polled_subscription import PolledSubscription
 from .spin import spin_node
 from .stamp_clock import StampClock
@@ -90,6 +94,12 @@ class VsaPlanController(Node):
         self._last_phase = None
         self._cmd = JointState(name=list(self.joints))
         self._k = JointState(name=list(self.joints))
+        # the same, pre-serialized (None: rclpy's layout is not the expected one; the built
+        # messages above are then published), and the read caches of the raw joint_states
+        self._cmd_cdr = JointStateWriter.build(self.joints)
+        self._k_cdr = EffortWriter.build(self.joints)
+        self._js_names: dict = {}
+        self._index_of: tuple | None = None      # (names list object, indices of self.joints)
         qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=DEPTH,
                          reliability=ReliabilityPolicy.RELIABLE)
         self.k_pub = self.create_publisher(JointState, "joint_stiffness_commands", qos)
@@ -125,29 +135,45 @@ class VsaPlanController(Node):
             try:
                 if not self.js.wait(0.05):
                     continue
-                for msg in self.js.take_all():
-                    self._answer(msg)
+                for raw in self.js.take_all(raw=True):
+                    self._answer(*self._joint_state(raw))
             except Exception as exc:  # noqa: BLE001 - the loop must never die
                 if not self.context.ok() or self._stop.is_set():
                     break
                 self.get_logger().error(f"plan stream cycle failed: {exc!r}",
                                         throttle_duration_sec=1.0)
 
-    def _measured(self, msg) -> np.ndarray | None:
-        index = {n: i for i, n in enumerate(msg.name)}
-        if any(j not in index for j in self.joints) or len(msg.position) != len(msg.name):
-            return None
-        return np.array([msg.position[index[j]] for j in self.joints])
+    def _joint_state(self, raw: bytes):
+        """(sec, nanosec, names, positions) of a raw joint_states take (joint_state_cdr; a
+        layout it does not parse goes through rclpy's deserialization)."""
+        parsed = read_joint_state(raw, self._js_names)
+        if parsed is None:
+            msg = deserialize_message(raw, JointState)
+            return msg.header.stamp.sec, msg.header.stamp.nanosec, list(msg.name), msg.position
+        return parsed
 
-    def _answer(self, msg: JointState) -> None:
-        q_meas = self._measured(msg)
+    def _measured(self, names, positions) -> np.ndarray | None:
+        """The positions of self.joints [rad] (None if one is missing or the sizes differ);
+        the indices are cached per names list (read_joint_state returns the same object)."""
+        if len(positions) != len(names):
+            return None
+        cached = self._index_of
+        if cached is None or cached[0] is not names:
+            index = {n: i for i, n in enumerate(names)}
+            if any(j not in index for j in self.joints):
+                return None
+            cached = self._index_of = (names, [index[j] for j in self.joints])
+        return np.array([positions[i] for i in cached[1]], dtype=float)
+
+    def _answer(self, sec: int, nanosec: int, names, positions) -> None:
+        q_meas = self._measured(names, positions)
         if q_meas is None:
             self.get_logger().warn(f"joint_states without the joints {self.joints}: ignored",
                                    throttle_duration_sec=1.0)
             return
-        ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+        ns = sec * 1_000_000_000 + nanosec
         if self.stamp_clock is not None:
-            self.stamp_clock.advance(msg.header.stamp.sec, msg.header.stamp.nanosec)
+            self.stamp_clock.advance(sec, nanosec)
         tau = ns * 1e-9
         with self.lock:
             if self.stream.phase == "waiting":
@@ -158,15 +184,7 @@ class VsaPlanController(Node):
         phi_p = cmd.phi_p
         if self.lead is not None:
             phi_p = phi_p + self.lead(cmd.q_p, cmd.q_p_dot, cmd.q_p_ddot, 1.0 / cmd.stiffness)
-        k = self._k
-        _stamp(k, ns)
-        k.effort = cmd.stiffness.tolist()
-        self.k_pub.publish(k)
-        c = self._cmd
-        _stamp(c, ns)
-        c.position = phi_p.tolist()
-        c.velocity = cmd.q_p_dot.tolist()
-        self.cmd_pub.publish(c)
+        self._publish_commands(sec, nanosec, ns, cmd.stiffness, phi_p, cmd.q_p_dot)
         # controller_state is stamped with the time its plan point refers to (stamp +
         # command_lookahead), on the grid of whole state periods (the bridge's tcp_pose stamps)
         t_ref = (ns + self.lookahead_ns) * 1e-9
@@ -175,7 +193,27 @@ class VsaPlanController(Node):
                 self.get_logger().info(f"phase {self._phase_text(cmd)} at tau = {tau:.3f} s")
             self._last_phase = cmd.phase
             self._next_state = (math.floor(t_ref / self.state_period + 1e-6) + 1) * self.state_period
-            self.state_pub.publish(self._state(msg, ns + self.lookahead_ns, q_meas, cmd, phi_p))
+            self.state_pub.publish(self._state(ns + self.lookahead_ns, q_meas, cmd, phi_p))
+
+    def _publish_commands(self, sec, nanosec, ns, stiffness, phi_p, q_p_dot) -> None:
+        """joint_stiffness_commands (effort = k, first) and joint_commands (phi_p, dq_p/dtau),
+        stamped like the joint_states they answer: pre-serialized bytes when available."""
+        if self._k_cdr is not None and self._cmd_cdr is not None:
+            for pub, data in ((self.k_pub, self._k_cdr.fill(sec, nanosec, stiffness)),
+                              (self.cmd_pub, self._cmd_cdr.fill(sec, nanosec, phi_p, q_p_dot))):
+                handle = pub.handle
+                with handle:
+                    handle.publish_raw(data)
+            return
+        k = self._k
+        _stamp(k, ns)
+        k.effort = stiffness.tolist()
+        self.k_pub.publish(k)
+        c = self._cmd
+        _stamp(c, ns)
+        c.position = phi_p.tolist()
+        c.velocity = q_p_dot.tolist()
+        self.cmd_pub.publish(c)
 
     def _phase_text(self, cmd) -> str:
         if cmd.phase == "paused":
@@ -183,7 +221,7 @@ class VsaPlanController(Node):
                     f"{cmd.t_plan:.6g}: call plan/resume")
         return cmd.phase
 
-    def _state(self, msg, ns, q_meas, cmd, phi_p) -> ControllerState:
+    def _state(self, ns, q_meas, cmd, phi_p) -> ControllerState:
         c = self.case
         s = ControllerState()
         _stamp(s, ns)

@@ -1,0 +1,55 @@
+"""ros/joint_state_cdr: the pre-serialized JointState writers against rclpy's own serialization
+(no node): for any names and values, the patched bytes deserialize to the message rclpy would
+build, are as long as rclpy's bytes (up to its trailing padding), and read_joint_state reads
+them back."""
+import numpy as np
+from hypothesis import given, settings, strategies as st
+from rclpy.serialization import deserialize_message, serialize_message
+from sensor_msgs.msg import JointState
+
+from nullspace_stiffness_controller.ros.joint_state_cdr import (EffortWriter, JointStateWriter,
+                                                                read_joint_state)
+
+NAMES = st.lists(st.text(alphabet="abcdefghijklmnopqrstuvwxyz_0123456789", min_size=1,
+                         max_size=12), min_size=1, max_size=7, unique=True)
+FLOAT = st.floats(allow_nan=False, allow_infinity=False, width=64)
+STAMP = st.tuples(st.integers(0, 2**31 - 1), st.integers(0, 999_999_999))
+
+
+@settings(max_examples=60, deadline=None)
+@given(NAMES, st.data(), STAMP)
+def test_effort_writer_is_what_rclpy_serializes(names, data, stamp):
+    n = len(names)
+    effort = np.array(data.draw(st.lists(FLOAT, min_size=n, max_size=n)), dtype=float)
+    writer = EffortWriter.build(names)
+    assert writer is not None
+    raw = writer.fill(stamp[0], stamp[1], effort)
+    got = deserialize_message(raw, JointState)
+    assert (got.header.stamp.sec, got.header.stamp.nanosec) == stamp
+    assert list(got.name) == names and list(got.effort) == effort.tolist()
+    assert len(got.position) == 0 and len(got.velocity) == 0
+    ref = JointState(name=names, effort=effort.tolist())
+    ref.header.stamp.sec, ref.header.stamp.nanosec = stamp
+    expected = serialize_message(ref)
+    # the same length, or rclpy's plus at most its trailing padding (padding bytes are
+    # undefined: rclpy leaves them uninitialised, so bytes are not compared)
+    assert 0 <= len(expected) - len(raw) <= 8 and len(raw) == writer.fill(0, 0, effort).__len__()
+    sec, nanosec, read_names, positions = read_joint_state(raw)
+    assert (sec, nanosec, read_names, positions.size) == (*stamp, names, 0)
+
+
+@settings(max_examples=40, deadline=None)
+@given(NAMES, st.data(), STAMP)
+def test_position_velocity_writer_is_what_rclpy_serializes(names, data, stamp):
+    n = len(names)
+    pos = np.array(data.draw(st.lists(FLOAT, min_size=n, max_size=n)), dtype=float)
+    vel = np.array(data.draw(st.lists(FLOAT, min_size=n, max_size=n)), dtype=float)
+    raw = JointStateWriter.build(names).fill(stamp[0], stamp[1], pos, vel)
+    got = deserialize_message(raw, JointState)
+    assert list(got.name) == names and list(got.position) == pos.tolist()
+    assert list(got.velocity) == vel.tolist() and len(got.effort) == 0
+    assert read_joint_state(raw)[3].tolist() == pos.tolist()
+
+
+def test_no_names_gives_no_writer():
+    assert EffortWriter.build([]) is None and JointStateWriter.build([]) is None

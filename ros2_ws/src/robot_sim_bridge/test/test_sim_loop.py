@@ -1,4 +1,5 @@
 """sim_loop: the physics thread's cycle (publish, lock-step wait, step) without ROS."""
+import os
 import threading
 import time
 
@@ -91,3 +92,51 @@ def test_polling_loop_answers_in_its_own_thread_counts_timeouts_late_and_holding
     assert loop.holding                     # > 3 ms of sim time without a command
     loop.submit_command(JointCommand(positions={0: 0.2}))
     assert not loop.holding and loop.commands_accepted == 7
+
+
+def _policy(loop) -> int:
+    return os.sched_getscheduler(loop._thread.native_id)
+
+
+def _until(cond, timeout=10.0) -> bool:
+    end = time.monotonic() + timeout
+    while not cond() and time.monotonic() < end:
+        time.sleep(0.005)
+    return cond()
+
+
+def test_fifo_only_while_lockstepped():
+    """realtime_priority: SCHED_FIFO while lock-stepped (it blocks every cycle for the answer;
+    here nobody answers, so each cycle waits out a 2 ms time-out), normal scheduling once
+    lock-step is off (free-running or paced it may not block), FIFO again with lock-step; or,
+    where Linux refuses it, the reason and normal scheduling throughout."""
+    loop = make_loop(lambda snap: None)
+    loop.realtime_priority = 5
+    loop.lockstep, loop.lockstep_timeout = True, 0.002
+    loop.start()
+    try:
+        assert _until(lambda: loop.sim.steps > 5)
+        if loop.priority_error:                    # no CAP_SYS_NICE on this machine
+            assert "refused" in loop.priority_error and _policy(loop) == os.SCHED_OTHER
+            return
+        assert _until(lambda: _policy(loop) == os.SCHED_FIFO) and loop.fifo_priority == 5
+        loop.pacer.set_rate(1.0)
+        loop.lockstep = False                      # paced, no lock-step
+        assert _until(lambda: _policy(loop) == os.SCHED_OTHER) and loop.fifo_priority == 0
+        loop.pacer.set_rate(0.0)
+        loop.lockstep = True
+        assert _until(lambda: _policy(loop) == os.SCHED_FIFO)
+    finally:
+        loop.stop()
+
+
+def test_realtime_priority_0_never_touches_the_scheduling():
+    loop = make_loop(lambda snap: None)
+    loop.lockstep, loop.lockstep_timeout = True, 0.002
+    loop.start()
+    try:
+        assert _until(lambda: loop.sim.steps > 20)
+        assert _policy(loop) == os.SCHED_OTHER and loop.fifo_priority == 0
+        assert not loop.priority_error
+    finally:
+        loop.stop()

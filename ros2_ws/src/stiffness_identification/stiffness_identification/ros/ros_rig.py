@@ -64,7 +64,8 @@ def _t(header) -> float:
 class BridgeRig:
     def __init__(self, node, axes, active_joints, wrench_frame: str, stale_timeout: float,
                  wrench_rate: float, callback_group, clock_timeout: float = 10.0,
-                 wall_grace: float = 3.0, buffer_time: float = 120.0):
+                 wall_grace: float = 3.0, buffer_time: float = 120.0,
+                 realtime_priority: int = 0):
         self.node = node
         self.idx = [AXIS_INDEX[a] for a in axes]
         self.m = len(axes)
@@ -88,7 +89,9 @@ class BridgeRig:
         self.pub = node.create_publisher(WrenchStamped, "external_wrench", 10)
         self.zero_client = node.create_client(Trigger, "zero_sensor", callback_group=callback_group)
         self.loop = DrainLoop(node.context, DRAIN_PERIOD, name="rig_drain",
-                              on_error=self._on_loop_error, on_loss=self._on_loss)
+                              on_error=self._on_loop_error, on_loss=self._on_loss,
+                              realtime_priority=realtime_priority,
+                              on_priority=self._on_priority)
         self._js_parser = JointPositions()
         self.loop.add(node, Vector3Stamped, "tcp_displacement", STREAM_QOS, self._on_disp, raw=True)
         self.loop.add(node, WrenchStamped, "applied_wrench", STREAM_QOS, self._on_applied, raw=True)
@@ -131,6 +134,13 @@ class BridgeRig:
             f"{taken} taken, {self.lost(topic)} lost in total; this node's queue overflowed or "
             "the publisher's history no longer held them for a repair)",
             throttle_duration_sec=5.0)
+
+    def _on_priority(self, priority: int, error: str) -> None:
+        if error:
+            self.node.get_logger().warning(f"{error}: the drain loop runs at normal scheduling "
+                                           "(set realtime_priority 0 to silence this)")
+        else:
+            self.node.get_logger().info(f"drain loop thread at SCHED_FIFO {priority}")
 
     def _on_loop_error(self, topic: str, exc: Exception) -> None:
         self.node.get_logger().error(f"{topic}: {type(exc).__name__}: {exc}",

@@ -94,8 +94,8 @@ def test_polling_loop_answers_in_its_own_thread_counts_timeouts_late_and_holding
     assert not loop.holding and loop.commands_accepted == 7
 
 
-def _policy(loop) -> int:
-    return os.sched_getscheduler(loop._thread.native_id)
+def _nice(loop) -> int:
+    return os.getpriority(os.PRIO_PROCESS, loop._thread.native_id)
 
 
 def _until(cond, timeout=10.0) -> bool:
@@ -105,38 +105,30 @@ def _until(cond, timeout=10.0) -> bool:
     return cond()
 
 
-def test_fifo_only_while_lockstepped():
-    """realtime_priority: SCHED_FIFO while lock-stepped (it blocks every cycle for the answer;
-    here nobody answers, so each cycle waits out a 2 ms time-out), normal scheduling once
-    lock-step is off (free-running or paced it may not block), FIFO again with lock-step; or,
-    where Linux refuses it, the reason and normal scheduling throughout."""
+@pytest.mark.parametrize("nice", [-4, 3])
+def test_the_loop_thread_takes_its_nice_value(nice):
+    """loop_nice: the loop thread (only) gets it when it starts, or, below 0 where Linux refuses
+    it, keeps its own and says why."""
+    before = os.getpriority(os.PRIO_PROCESS, 0)
     loop = make_loop(lambda snap: None)
-    loop.realtime_priority = 5
-    loop.lockstep, loop.lockstep_timeout = True, 0.002
+    loop.loop_nice = nice
     loop.start()
     try:
         assert _until(lambda: loop.sim.steps > 5)
-        if loop.priority_error:                    # no CAP_SYS_NICE on this machine
-            assert "refused" in loop.priority_error and _policy(loop) == os.SCHED_OTHER
-            return
-        assert _until(lambda: _policy(loop) == os.SCHED_FIFO) and loop.fifo_priority == 5
-        loop.pacer.set_rate(1.0)
-        loop.lockstep = False                      # paced, no lock-step
-        assert _until(lambda: _policy(loop) == os.SCHED_OTHER) and loop.fifo_priority == 0
-        loop.pacer.set_rate(0.0)
-        loop.lockstep = True
-        assert _until(lambda: _policy(loop) == os.SCHED_FIFO)
+        if loop.nice_error:                        # no CAP_SYS_NICE on this machine
+            assert nice < 0 and "refused" in loop.nice_error and _nice(loop) == before
+        else:
+            assert _nice(loop) == nice
+        assert os.getpriority(os.PRIO_PROCESS, 0) == before   # this thread: unchanged
     finally:
         loop.stop()
 
 
-def test_realtime_priority_0_never_touches_the_scheduling():
+def test_loop_nice_0_leaves_it_alone():
     loop = make_loop(lambda snap: None)
-    loop.lockstep, loop.lockstep_timeout = True, 0.002
     loop.start()
     try:
-        assert _until(lambda: loop.sim.steps > 20)
-        assert _policy(loop) == os.SCHED_OTHER and loop.fifo_priority == 0
-        assert not loop.priority_error
+        assert _until(lambda: loop.sim.steps > 5)
+        assert _nice(loop) == os.getpriority(os.PRIO_PROCESS, 0) and not loop.nice_error
     finally:
         loop.stop()

@@ -1,7 +1,7 @@
 """PolledClock: under use_sim_time the node's ROS time comes from /clock messages taken by its
 DrainLoop (no executor spins here at all), the TimeSource's executor subscription is gone, and
 no /clock loss is counted; without use_sim_time nothing changes. The loop thread reports its
-SCHED_FIFO request. One process, a private topic
+nice request. One process, a private topic
 (so no graph of another test on the same domain can feed it)."""
 import random
 import time
@@ -41,8 +41,8 @@ def test_the_drain_loop_sets_the_node_clock_from_clock_messages():
                                  start_parameter_services=False)
         assert node._time_source._clock_sub is not None          # rclpy's own, before
         seen = []
-        loop = DrainLoop(context, period=0.002, realtime_priority=3,
-                         on_priority=lambda p, err: seen.append((p, err)))
+        loop = DrainLoop(context, period=0.002, nice=-3,
+                         on_nice=lambda p, err: seen.append((p, err)))
         clock = PolledClock(node, loop, topic=topic)
         assert clock.active and node._time_source._clock_sub is None
         assert not any(s.topic_name == "/clock" for s in node.subscriptions)
@@ -56,9 +56,9 @@ def test_the_drain_loop_sets_the_node_clock_from_clock_messages():
             assert _wait(lambda: (pub.publish(msg), node.get_clock().now().nanoseconds)[1]
                          == t_ns), f"node clock never reached {t_ns} ns"
         assert clock.updates >= 4
-        # the loop thread asked for SCHED_FIFO 3 and said how it went ('' or the refusal)
-        assert len(seen) == 1 and seen[0][0] == 3 and (seen[0][1] == "" or "refused" in seen[0][1])
-        assert loop.priority_error == seen[0][1]
+        # the loop thread asked for nice -3 and said how it went ('' or the refusal)
+        assert len(seen) == 1 and seen[0][0] == -3 and (seen[0][1] == "" or "refused" in seen[0][1])
+        assert loop.nice_error == seen[0][1]
         assert topic not in loop.lost() and loop.counts()[topic] >= 4
     finally:
         if loop is not None:

@@ -1,8 +1,8 @@
-"""stiffness_params.realtime: a thread goes to SCHED_FIFO and back, or says why it cannot."""
-import os
+"""stiffness_params.realtime: one thread's nice value changes, the process's other threads keep
+theirs; out-of-range values are refused with the reason."""
 import threading
 
-from stiffness_params.realtime import current_policy, set_fifo
+from stiffness_params.realtime import current_nice, set_nice
 
 
 def _in_thread(fn):
@@ -13,24 +13,22 @@ def _in_thread(fn):
     return out[0]
 
 
-def test_fifo_and_back_in_one_thread_only():
-    def body():
-        err = set_fifo(7)
-        during = current_policy()
-        back = set_fifo(0)
-        return err, during, back, current_policy()
+def test_nice_of_one_thread_only():
+    before = current_nice()
 
-    err, during, back, after = _in_thread(body)
-    main = current_policy()
-    assert main == "normal"                       # the calling thread only, not the process
+    def body():
+        err = set_nice(-5)
+        return err, current_nice()
+
+    err, during = _in_thread(body)
+    assert current_nice() == before               # the calling thread only, not the process
     if err:                                       # no CAP_SYS_NICE here: the reason, unchanged
-        assert "refused" in err and during == "normal"
+        assert "refused" in err and during == before
     else:
-        assert during == "fifo 7"
-    assert back == "" and after == "normal"
+        assert during == -5
+    # raising it (towards 19) is always allowed
+    assert _in_thread(lambda: (set_nice(7), current_nice())) == ("", 7)
 
 
 def test_out_of_range_is_refused_with_the_reason():
-    assert "outside 0..98" in set_fifo(99) and "outside" in set_fifo(-1)
-    assert current_policy() == "normal"
-    assert os.sched_getscheduler(0) != os.SCHED_FIFO
+    assert "outside -20..19" in set_nice(20) and "outside" in set_nice(-21)

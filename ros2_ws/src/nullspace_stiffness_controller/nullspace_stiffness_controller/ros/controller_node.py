@@ -29,8 +29,8 @@ cycle (``loop_mode``):
 - joint_states (``auto`` under use_sim_time, the bridge's lock-step): the loop thread blocks on
   the WaitSet (RELIABLE, KEEP_LAST 1000: nothing lost) and answers EVERY message, in order, with
   exactly one command stamped with the message's stamp; the configuration advances one cycle per
-  1/rate of stamp time (SCHED_FIFO ``realtime_priority`` too: the thread blocks for every
-  message). controller_state is decimated by the message stamps (every 1/state_rate of
+  1/rate of stamp time (the thread at nice ``loop_nice``, -10: the larger CPU share on the
+  lock-stepped chain). controller_state is decimated by the message stamps (every 1/state_rate of
   sim time). The node's ROS clock follows the joint_states stamps (:mod:`.stamp_clock`, 10 ms
   steps) instead of a /clock subscription: no executor dispatch per /clock message. Watchdog
   in this mode: a stamp gap > watchdog_timeout (or a stamp going backwards: a
@@ -62,7 +62,7 @@ from stiffness_msgs.msg import ControllerState, StiffnessMatrix
 
 from stiffness_params import ParamError
 from stiffness_params.clock_check import ClockCheck
-from stiffness_params.realtime import set_fifo
+from stiffness_params.realtime import set_nice
 from stiffness_params.ros import ParameterBinding
 
 from ..runtime.control_loop import DeadlineLoop
@@ -172,7 +172,7 @@ class NullspaceController(Node):
                 self.get_logger().info(f"wall-mode loop thread at SCHED_FIFO {self.loop.priority}")
         else:
             self._inline_state = True
-            self._rt_priority = int(values["realtime_priority"])
+            self._loop_nice = int(values["loop_nice"])
             self._thread = threading.Thread(target=self._lockstep_loop, name="lockstep_loop",
                                             daemon=True)
             self._thread.start()
@@ -294,18 +294,17 @@ class NullspaceController(Node):
         self._monitor(t)
 
     def _lockstep_loop(self) -> None:
-        """joint_states mode: block on the WaitSet, answer every queued message in order (at
-        SCHED_FIFO realtime_priority: the thread blocks for every message, stiffness_params.
-        realtime)."""
-        if self._rt_priority > 0:
-            err = set_fifo(self._rt_priority)
+        """joint_states mode: block on the WaitSet, answer every queued message in order (the
+        thread at nice ``loop_nice``: stiffness_params.realtime)."""
+        if self._loop_nice:
+            err = set_nice(self._loop_nice)
             if err:
                 self.get_logger().warning(
-                    f"{err}: the joint_states loop runs at normal scheduling (a lock-stepped "
-                    "graph is then slower on a loaded machine; set realtime_priority 0 to "
-                    "silence this, or grant CAP_SYS_NICE / an rtprio limit)")
+                    f"{err}: the joint_states loop keeps its nice value (a lock-stepped graph is "
+                    "then slower on a loaded machine; set loop_nice 0 to silence this, or grant "
+                    "CAP_SYS_NICE)")
             else:
-                self.get_logger().info(f"joint_states loop thread at SCHED_FIFO {self._rt_priority}")
+                self.get_logger().info(f"joint_states loop thread at nice {self._loop_nice}")
         while not self._stop.is_set() and self.context.ok():
             try:
                 if not self.js.wait(0.05):

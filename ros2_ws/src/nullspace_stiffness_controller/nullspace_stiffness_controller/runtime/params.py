@@ -90,9 +90,13 @@ PARAMS: tuple[Param, ...] = (
           "answered with a command carrying its stamp, for the bridge's lockstep); "
           "auto = joint_states under use_sim_time, else wall",
           choices=("auto", "wall", "timer", "joint_states"), read_only=True),
-    Param("realtime_priority", 10, "SCHED_FIFO priority of the wall-mode and joint_states-mode "
-          "loop thread (0 = normal scheduling; needs CAP_SYS_NICE or an rtprio limit, else a "
-          "warning and normal scheduling)", low=0, high=98, read_only=True),
+    Param("realtime_priority", 10, "SCHED_FIFO priority of the wall-mode loop thread (0 = "
+          "normal scheduling; needs CAP_SYS_NICE or an rtprio limit, else a warning and normal "
+          "scheduling)", low=0, high=98, read_only=True),
+    Param("loop_nice", -10, "nice value of the joint_states-mode loop thread (negative: the "
+          "larger CPU share while threads contend, so a lock-stepped graph runs faster; 0 = "
+          "unchanged; below 0 needs CAP_SYS_NICE, else a warning and unchanged)", unit="1",
+          low=-20, high=19, read_only=True),
     Param("stiffness_symmetry_tolerance", 1e-6, "Largest relative asymmetry |K - K^T|/|K| of "
           "an accepted K_xd", unit="1", low=0.0, high=1.0),
     Param("stiffness_max", 1e9, "Largest |entry| of an accepted K_xd",

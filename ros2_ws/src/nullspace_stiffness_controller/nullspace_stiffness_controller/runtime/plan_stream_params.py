@@ -57,7 +57,7 @@ SCHEMA = Schema("vsa_plan_controller", [
           "N*m/rad", low=1e-9, read_only=True),
     Param("state_rate", 100.0, "controller_state rate (by joint_states stamps)", "Hz",
           low=0.1, read_only=True),
-    Param("realtime_priority", 10, "SCHED_FIFO priority of the joint_states loop thread (0 = "
-          "normal scheduling; needs CAP_SYS_NICE or an rtprio limit, else a warning and normal "
-          "scheduling)", low=0, high=98, read_only=True),
+    Param("loop_nice", -10, "nice value of the joint_states loop thread (negative: the larger "
+          "CPU share while threads contend; 0 = unchanged; below 0 needs CAP_SYS_NICE, else a "
+          "warning and unchanged)", unit="1", low=-20, high=19, read_only=True),
 ])

@@ -109,7 +109,7 @@ class SimBridge(Node):
         self._last_rejection_time = -math.inf
         self._warned: dict[str, float] = {}
         self._timeouts_seen = 0
-        self._sched_seen = (0, "")
+        self._nice_said = False
         self._was_holding = False
         self._wrench_logged = None
         self.state = StatePublisher(self, self.sim.joint_names, self.sensor, self.sim.dt,
@@ -182,18 +182,15 @@ class SimBridge(Node):
 
     def _log_transitions(self) -> None:
         loop = self.loop
-        if (loop.fifo_priority, loop.priority_error) != self._sched_seen:
-            self._sched_seen = (loop.fifo_priority, loop.priority_error)
-            if loop.priority_error:
+        if not self._nice_said and loop.loop_nice:
+            self._nice_said = True
+            if loop.nice_error:
                 self.get_logger().warn(
-                    f"{loop.priority_error}: the physics loop runs at normal scheduling (a "
-                    "lock-stepped graph is then slower on a loaded machine; set "
-                    "realtime_priority 0 to silence this, or grant CAP_SYS_NICE / an rtprio limit)")
+                    f"{loop.nice_error}: the physics loop keeps its nice value (a lock-stepped "
+                    "graph is then slower on a loaded machine; set loop_nice 0 to silence this, "
+                    "or grant CAP_SYS_NICE)")
             else:
-                self.get_logger().info(
-                    f"physics loop thread at SCHED_FIFO {loop.fifo_priority}" if loop.fifo_priority
-                    else "physics loop thread at normal scheduling (free-running or "
-                         "realtime_priority 0)")
+                self.get_logger().info(f"physics loop thread at nice {loop.loop_nice}")
         if loop.gate.timeouts != self._timeouts_seen:
             self._timeouts_seen = loop.gate.timeouts
             self.get_logger().warn(

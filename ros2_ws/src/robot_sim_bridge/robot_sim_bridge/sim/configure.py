@@ -33,7 +33,7 @@ def apply_runtime(loop: SimLoop, values: Values) -> None:
     if loop.pacer.rtf != values.real_time_factor:
         loop.pacer.set_rate(values.real_time_factor)
     loop.lockstep = bool(values.lockstep)
-    loop.realtime_priority = int(values.realtime_priority)     # read-only: the start value
+    loop.loop_nice = int(values.loop_nice)     # read-only: the start value
     loop.lockstep_timeout = float(values.lockstep_timeout)
     loop.command_timeout = float(values.command_timeout)
     loop.stamps.max_age = loop.command_timeout       # stale commands: older than that (issue 13)

@@ -109,10 +109,10 @@ def bridge_schema(robot: str = DEFAULT_ROBOT) -> Schema:
               "matched subscribers (e.g. controller + identifier + recorder = 3), so the first "
               "exchange does not time out and no subscriber misses the first messages",
               "1", low=0, high=100, read_only=True),
-        Param("realtime_priority", 10, "SCHED_FIFO priority of the physics loop thread while "
-              "lockstep is on (it then blocks every step for the command; otherwise normal "
-              "scheduling); 0 = normal scheduling always; refused (no CAP_SYS_NICE or rtprio "
-              "limit): a warning and normal scheduling", "1", low=0, high=98, read_only=True),
+        Param("loop_nice", -10, "nice value of the physics loop thread (negative: the larger "
+              "CPU share while threads contend, so a lock-stepped graph runs faster; 0 = "
+              "unchanged; below 0 needs CAP_SYS_NICE, else a warning and unchanged)", "1",
+              low=-20, high=19, read_only=True),
         Param("lockstep_timeout", 0.5, "longest wall-clock wait for that command; an expired "
               "wait is counted (lockstep_timeouts in bridge_status) and the held command "
               "applied", "s", low=0.0),

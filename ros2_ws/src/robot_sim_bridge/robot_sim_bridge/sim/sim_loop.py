@@ -16,12 +16,10 @@
      accepted command) and step the physics from t to t + dt;
   5. wait for the next deadline of the ``Pacer`` (real_time_factor); lock-stepped at
      real_time_factor 0 there is none (the loop already gave up the GIL waiting in step 3).
-Lock-stepped, the loop thread runs at SCHED_FIFO ``realtime_priority`` (stiffness_params.realtime;
-0 = never): it then blocks every cycle until the controller answers, so it takes its core only
-for its own step. Otherwise it runs at normal scheduling: free-running it never blocks, and paced
-it stops sleeping while it catches up, and a real-time thread that does not block holds its core
-against every normal thread. Checked every cycle (``lockstep`` can change at run time). A
-refusal (no CAP_SYS_NICE) is kept in ``priority_error`` and not retried.
+The loop thread sets its nice value to ``loop_nice`` when it starts (stiffness_params.realtime;
+0 = unchanged): a negative one gives it the larger CPU share while threads contend, and the
+lock-stepped chain runs faster; nothing starves. A refusal (no CAP_SYS_NICE) is kept in
+``nice_error``.
 ``stamps`` (``CommandStamps``) holds the order/age rules of stamped commands (issue 13); the
 node calls ``stamps.admit`` before ``submit``.
 Everything that touches the simulation holds ``mutex`` (services, commands, the step).
@@ -37,7 +35,7 @@ from typing import Callable
 
 import numpy as np
 
-from stiffness_params.realtime import set_fifo
+from stiffness_params.realtime import set_nice
 
 from .command_stamps import CommandStamps
 from .commands import JointCommand
@@ -98,11 +96,9 @@ class SimLoop:
         self._thread: threading.Thread | None = None
         #: wall time (perf_counter, s) of the last 20000 publishes, for the period statistics
         self.publish_times: deque[float] = deque(maxlen=20000)
-        #: SCHED_FIFO priority of the loop thread while it blocks every cycle (0: never)
-        self.realtime_priority = 0
-        #: the loop thread's priority now (0: normal scheduling), and why FIFO was refused
-        self.fifo_priority = 0
-        self.priority_error = ""
+        #: nice value the loop thread sets when it starts (0: unchanged), and why it was refused
+        self.loop_nice = 0
+        self.nice_error = ""
 
     def period_stats(self) -> str:
         """'p50 / p99 / max' of the wall-clock publish period (ms) over the recent cycles."""
@@ -187,28 +183,16 @@ class SimLoop:
         while not self._stop.is_set() and not self.start_ready():
             self._stop.wait(0.005)
 
-    def _schedule(self, blocking: bool) -> None:
-        """FIFO at realtime_priority while lock-stepped (``blocking``), normal otherwise."""
-        want = self.realtime_priority if blocking and not self.priority_error else 0
-        if want == self.fifo_priority:
-            return
-        err = set_fifo(want)
-        if err:
-            self.priority_error = err           # not retried; the thread stays as it is
-            return
-        self.fifo_priority = want
-
     def run(self) -> None:
         """The loop thread: until ``stop()``."""
         reduce_timer_slack()
+        if self.loop_nice:
+            self.nice_error = set_nice(self.loop_nice)
         self._wait_to_start()
         pacer, times, clock = self.pacer, self.publish_times, time.perf_counter
         while not self._stop.is_set():
             snap = self.snapshot()
             lockstep = self.lockstep
-            if (self.fifo_priority > 0) != (lockstep and self.realtime_priority > 0 and
-                                            not self.priority_error):
-                self._schedule(lockstep)
             if lockstep:
                 self.gate.expect(snap.stamp_ns)
             times.append(clock())

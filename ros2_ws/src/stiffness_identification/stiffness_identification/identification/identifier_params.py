@@ -85,11 +85,11 @@ SCHEMA = Schema("stiffness_identifier", [
     Param("stale_timeout", 0.5, "an input older than this is stale (ROS time)", unit="s",
           low=1e-3, high=60.0),
     Param("wrench_frame", "base_link", "frame_id of the external_wrench commands"),
-    Param("realtime_priority", 10, "SCHED_FIFO priority of the drain loop thread (the 1 kHz "
-          "streams, /clock and the repeated excitation; 0 = normal scheduling; refused: a "
-          "warning and normal scheduling): beside a bridge and controller at SCHED_FIFO (their "
-          "default in lock-step) it would otherwise lag the lock-stepped robot time, and so "
-          "would the excitation it repeats", unit="1", low=0, high=98, read_only=True),
+    Param("loop_nice", -10, "nice value of the drain loop thread (the 1 kHz streams, /clock and "
+          "the repeated excitation): as the bridge's and the controller's loops (their default "
+          "-10), so it keeps up with the lock-stepped robot time, and so does the excitation it "
+          "repeats; 0 = unchanged; below 0 needs CAP_SYS_NICE, else a warning and unchanged",
+          unit="1", low=-20, high=19, read_only=True),
     Param("wrench_rate", 200.0, "external_wrench publishing rate during excitations", unit="Hz",
           low=1.0, high=1e4),
     Param("buffer_time", 120.0, "robot time kept of each input stream (tcp_displacement, "

@@ -22,8 +22,8 @@ span. Exact with one publisher per topic (the bridge's streams); meaningless wit
 for a KEEP_LAST 1 topic read for its newest value only (``add(..., count_loss=False)``: /clock).
 Handlers run on the loop thread: they must be short (append to buffers, enqueue); heavy work
 belongs elsewhere. Subscriptions may be added while the loop runs (the wait set is rebuilt).
-``realtime_priority`` > 0 runs the loop thread at SCHED_FIFO (stiffness_params.realtime; it blocks
-every wake, at most one per ``period``); a refusal is kept in ``priority_error``.
+``nice`` (not 0) is the loop thread's nice value (stiffness_params.realtime: negative for the
+larger CPU share while threads contend); a refusal is kept in ``nice_error``.
 """
 from __future__ import annotations
 
@@ -34,7 +34,7 @@ from typing import Any, Callable
 
 from rclpy.callback_groups import CallbackGroup
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
-from stiffness_params.realtime import set_fifo
+from stiffness_params.realtime import set_nice
 
 
 class NeverExecuteGroup(CallbackGroup):
@@ -88,8 +88,7 @@ class DrainLoop(threading.Thread):
                  idle_timeout: float = 0.1, name: str = "drain_loop",
                  on_error: Callable[[str, Exception], None] | None = None,
                  on_loss: Callable[[str, int, int, int], None] | None = None,
-                 realtime_priority: int = 0,
-                 on_priority: Callable[[int, str], None] | None = None):
+                 nice: int = 0, on_nice: Callable[[int, str], None] | None = None):
         """``on_loss(topic, n, seq, taken)``: n messages lost just before sequence number seq,
         after ``taken`` messages of the topic (called on the loop thread, once per batch)."""
         super().__init__(name=name, daemon=True)
@@ -100,9 +99,9 @@ class DrainLoop(threading.Thread):
         self.on_error = on_error
         self.on_loss = on_loss
         self.hooks: list[Callable[[], None]] = []
-        self.realtime_priority = int(realtime_priority)
-        self.priority_error = ""
-        self.on_priority = on_priority      # (priority, error '' or the reason), loop thread
+        self.nice = int(nice)
+        self.nice_error = ""
+        self.on_nice = on_nice              # (nice, error '' or the reason), on the loop thread
         self.wakes = 0
         self._entries: dict[str, _Drained] = {}
         self._lock = threading.Lock()
@@ -179,10 +178,10 @@ class DrainLoop(threading.Thread):
         return len(batch)
 
     def run(self) -> None:
-        if self.realtime_priority > 0:
-            self.priority_error = set_fifo(self.realtime_priority)
-            if self.on_priority:
-                self.on_priority(self.realtime_priority, self.priority_error)
+        if self.nice:
+            self.nice_error = set_nice(self.nice)
+            if self.on_nice:
+                self.on_nice(self.nice, self.nice_error)
         ws, entries = None, []
         while not self._halt.is_set() and self.context.ok():
             wake = time.monotonic()

@@ -57,7 +57,7 @@ class StiffnessIdentifier(Node):
         self.rig = BridgeRig(self, self.axes, self.p.active_joints, self.p.wrench_frame,
                              self.p.stale_timeout, self.p.wrench_rate, None,
                              buffer_time=self.p.buffer_time,
-                             realtime_priority=self.p.realtime_priority)
+                             loop_nice=self.p.loop_nice)
         self.rig.use_commanded = self.p.model_configuration == "commanded"
         self.pub = self.create_publisher(StiffnessEstimate, "stiffness_estimate", 10)
         self.busy = threading.Lock()

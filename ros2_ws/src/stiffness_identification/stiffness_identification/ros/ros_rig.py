@@ -65,7 +65,7 @@ class BridgeRig:
     def __init__(self, node, axes, active_joints, wrench_frame: str, stale_timeout: float,
                  wrench_rate: float, callback_group, clock_timeout: float = 10.0,
                  wall_grace: float = 3.0, buffer_time: float = 120.0,
-                 realtime_priority: int = 0):
+                 loop_nice: int = 0):
         self.node = node
         self.idx = [AXIS_INDEX[a] for a in axes]
         self.m = len(axes)
@@ -90,8 +90,7 @@ class BridgeRig:
         self.zero_client = node.create_client(Trigger, "zero_sensor", callback_group=callback_group)
         self.loop = DrainLoop(node.context, DRAIN_PERIOD, name="rig_drain",
                               on_error=self._on_loop_error, on_loss=self._on_loss,
-                              realtime_priority=realtime_priority,
-                              on_priority=self._on_priority)
+                              nice=loop_nice, on_nice=self._on_nice)
         self._js_parser = JointPositions()
         self.loop.add(node, Vector3Stamped, "tcp_displacement", STREAM_QOS, self._on_disp, raw=True)
         self.loop.add(node, WrenchStamped, "applied_wrench", STREAM_QOS, self._on_applied, raw=True)
@@ -135,12 +134,12 @@ class BridgeRig:
             "the publisher's history no longer held them for a repair)",
             throttle_duration_sec=5.0)
 
-    def _on_priority(self, priority: int, error: str) -> None:
+    def _on_nice(self, nice: int, error: str) -> None:
         if error:
-            self.node.get_logger().warning(f"{error}: the drain loop runs at normal scheduling "
-                                           "(set realtime_priority 0 to silence this)")
+            self.node.get_logger().warning(f"{error}: the drain loop keeps its nice value "
+                                           "(set loop_nice 0 to silence this)")
         else:
-            self.node.get_logger().info(f"drain loop thread at SCHED_FIFO {priority}")
+            self.node.get_logger().info(f"drain loop thread at nice {nice}")
 
     def _on_loop_error(self, topic: str, exc: Exception) -> None:
         self.node.get_logger().error(f"{topic}: {type(exc).__name__}: {exc}",

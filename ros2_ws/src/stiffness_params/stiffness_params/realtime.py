@@ -39,3 +39,13 @@ def set_nice(value: int) -> str:
 def current_nice() -> int:
     """The calling thread's nice value."""
     return os.getpriority(os.PRIO_PROCESS, threading.get_native_id())
+
+
+def nice_report(thread: str, value: int, error: str) -> tuple[str, str]:
+    """(logger method name, text) saying how ``set_nice(value)`` went for ``thread`` (e.g.
+    "physics loop"): 'info' when done, 'warning' with the reason and the fix when refused."""
+    if error:
+        return "warning", (f"{error}: the {thread} keeps its nice value (a lock-stepped graph is "
+                           "then slower on a loaded machine; set loop_nice 0 to silence this, or "
+                           "grant CAP_SYS_NICE)")
+    return "info", f"{thread} thread at nice {value}"

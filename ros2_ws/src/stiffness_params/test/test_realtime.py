@@ -2,7 +2,7 @@
 theirs; out-of-range values are refused with the reason."""
 import threading
 
-from stiffness_params.realtime import current_nice, set_nice
+from stiffness_params.realtime import current_nice, nice_report, set_nice
 
 
 def _in_thread(fn):
@@ -32,3 +32,10 @@ def test_nice_of_one_thread_only():
 
 def test_out_of_range_is_refused_with_the_reason():
     assert "outside -20..19" in set_nice(20) and "outside" in set_nice(-21)
+
+
+def test_report_says_how_it_went():
+    assert nice_report("drain loop", -10, "") == ("info", "drain loop thread at nice -10")
+    level, text = nice_report("physics loop", -10, "nice -10 refused: [Errno 13]")
+    assert level == "warning" and text.startswith("nice -10 refused: [Errno 13]: the physics loop")
+    assert "loop_nice 0" in text and "CAP_SYS_NICE" in text

@@ -62,7 +62,7 @@ from stiffness_msgs.msg import ControllerState, StiffnessMatrix
 
 from stiffness_params import ParamError
 from stiffness_params.clock_check import ClockCheck
-from stiffness_params.realtime import set_nice
+from stiffness_params.realtime import nice_report, set_nice
 from stiffness_params.ros import ParameterBinding
 
 from ..runtime.control_loop import DeadlineLoop
@@ -297,14 +297,9 @@ class NullspaceController(Node):
         """joint_states mode: block on the WaitSet, answer every queued message in order (the
         thread at nice ``loop_nice``: stiffness_params.realtime)."""
         if self._loop_nice:
-            err = set_nice(self._loop_nice)
-            if err:
-                self.get_logger().warning(
-                    f"{err}: the joint_states loop keeps its nice value (a lock-stepped graph is "
-                    "then slower on a loaded machine; set loop_nice 0 to silence this, or grant "
-                    "CAP_SYS_NICE)")
-            else:
-                self.get_logger().info(f"joint_states loop thread at nice {self._loop_nice}")
+            level, text = nice_report("joint_states loop", self._loop_nice,
+                                      set_nice(self._loop_nice))
+            getattr(self.get_logger(), level)(text)
         while not self._stop.is_set() and self.context.ok():
             try:
                 if not self.js.wait(0.05):

@@ -46,7 +46,7 @@ from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 from stiffness_msgs.msg import ControllerState, StiffnessMatrix
-from stiffness_params.realtime import set_nice
+from stiffness_params.realtime import nice_report, set_nice
 from stiffness_params.ros import ParameterBinding
 
 from ..core.vsa import TrackingOptions, unsort_triu
@@ -134,12 +134,8 @@ class VsaPlanController(Node):
     def _loop(self) -> None:
         nice = int(self.params.values.loop_nice)
         if nice:             # the larger CPU share on the lock-stepped chain (stiffness_params.realtime)
-            err = set_nice(nice)
-            if err:
-                self.get_logger().warning(f"{err}: the joint_states loop keeps its nice value "
-                                          "(set loop_nice 0 to silence this)")
-            else:
-                self.get_logger().info(f"joint_states loop thread at nice {nice}")
+            level, text = nice_report("joint_states loop", nice, set_nice(nice))
+            getattr(self.get_logger(), level)(text)
         while not self._stop.is_set() and self.context.ok():
             try:
                 if not self.js.wait(0.05):

@@ -32,6 +32,7 @@ from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 from stiffness_msgs.srv import LockJoints
 from stiffness_params import Values
+from stiffness_params.realtime import nice_report
 from stiffness_params.ros import ParameterBinding
 
 from ..sim.commands import CommandParser, InputRejected, parse_lock_request, parse_wrench
@@ -109,7 +110,6 @@ class SimBridge(Node):
         self._last_rejection_time = -math.inf
         self._warned: dict[str, float] = {}
         self._timeouts_seen = 0
-        self._nice_said = False
         self._was_holding = False
         self._wrench_logged = None
         self.state = StatePublisher(self, self.sim.joint_names, self.sensor, self.sim.dt,
@@ -124,6 +124,7 @@ class SimBridge(Node):
         self.inputs.add(WrenchStamped, "external_wrench", WRENCH_QOS, self._on_wrench)
         self.vsa = attach_vsa(self)  # VSA mode (P3): joint_stiffness_commands; None if off
         need = int(values.lockstep_start_subscribers)
+        self.loop.on_nice = self._on_nice
         self.loop.start_ready = lambda: (self.inputs.publisher_count("joint_commands") >= 1
                                          and self.state.pub_js.get_subscription_count() >= need)
         self.loop.on_start_wait = lambda: self.get_logger().info(
@@ -180,17 +181,13 @@ class SimBridge(Node):
             if rclpy.ok():
                 self.get_logger().error(f"publish failed: {exc}", throttle_duration_sec=1.0)
 
+    def _on_nice(self, value: int, error: str) -> None:
+        """The loop thread's loop_nice request, once at its start (warning if refused)."""
+        level, text = nice_report("physics loop", value, error)
+        getattr(self.get_logger(), level)(text)
+
     def _log_transitions(self) -> None:
         loop = self.loop
-        if not self._nice_said and loop.loop_nice:
-            self._nice_said = True
-            if loop.nice_error:
-                self.get_logger().warn(
-                    f"{loop.nice_error}: the physics loop keeps its nice value (a lock-stepped "
-                    "graph is then slower on a loaded machine; set loop_nice 0 to silence this, "
-                    "or grant CAP_SYS_NICE)")
-            else:
-                self.get_logger().info(f"physics loop thread at nice {loop.loop_nice}")
         if loop.gate.timeouts != self._timeouts_seen:
             self._timeouts_seen = loop.gate.timeouts
             self.get_logger().warn(

@@ -19,7 +19,7 @@
 The loop thread sets its nice value to ``loop_nice`` when it starts (stiffness_params.realtime;
 0 = unchanged): a negative one gives it the larger CPU share while threads contend, and the
 lock-stepped chain runs faster; nothing starves. A refusal (no CAP_SYS_NICE) is kept in
-``nice_error``.
+``nice_error``; ``on_nice(value, error)`` (optional) hears how it went, once, on the loop thread.
 ``stamps`` (``CommandStamps``) holds the order/age rules of stamped commands (issue 13); the
 node calls ``stamps.admit`` before ``submit``.
 Everything that touches the simulation holds ``mutex`` (services, commands, the step).
@@ -99,6 +99,7 @@ class SimLoop:
         #: nice value the loop thread sets when it starts (0: unchanged), and why it was refused
         self.loop_nice = 0
         self.nice_error = ""
+        self.on_nice: Callable[[int, str], None] | None = None
 
     def period_stats(self) -> str:
         """'p50 / p99 / max' of the wall-clock publish period (ms) over the recent cycles."""
@@ -188,6 +189,8 @@ class SimLoop:
         reduce_timer_slack()
         if self.loop_nice:
             self.nice_error = set_nice(self.loop_nice)
+            if self.on_nice is not None:
+                self.on_nice(self.loop_nice, self.nice_error)
         self._wait_to_start()
         pacer, times, clock = self.pacer, self.publish_times, time.perf_counter
         while not self._stop.is_set():

@@ -36,6 +36,7 @@ from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
 from stiffness_params.clock_check import ClockCheck
+from stiffness_params.realtime import nice_report
 from stiffness_msgs.msg import ControllerState
 
 from ..bags.cdr_fields import JointPositions, stamped_vectors
@@ -135,11 +136,8 @@ class BridgeRig:
             throttle_duration_sec=5.0)
 
     def _on_nice(self, nice: int, error: str) -> None:
-        if error:
-            self.node.get_logger().warning(f"{error}: the drain loop keeps its nice value "
-                                           "(set loop_nice 0 to silence this)")
-        else:
-            self.node.get_logger().info(f"drain loop thread at nice {nice}")
+        level, text = nice_report("drain loop", nice, error)
+        getattr(self.node.get_logger(), level)(text)
 
     def _on_loop_error(self, topic: str, exc: Exception) -> None:
         self.node.get_logger().error(f"{topic}: {type(exc).__name__}: {exc}",

@@ -14,5 +14,8 @@ export MPLBACKEND=Agg
 # of conftest.py (end-to-end files first, pure-maths files last, so both workers end together).
 # Two graphs at once on 2 cores is safe since lock-step waits out a starved controller
 # (graphs.LOCKSTEP_TIMEOUT) and the graph tests assert no lock-step time-out happened.
+# The runs of run_experiment.py in the tests are not CPU-pinned (--cpus off) unless a test asks:
+# two graphs' chains under --cpus auto would share the same one CPU.
+export NSC_CPUS="${NSC_CPUS:-off}"
 python -m pytest -c "$ROOT/pytest.ini" -n "${NSC_TEST_WORKERS:-2}" --dist loadfile \
   --no-loadscope-reorder "$@"

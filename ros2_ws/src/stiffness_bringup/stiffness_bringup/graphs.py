@@ -181,6 +181,7 @@ class GraphOptions:
     case: str = "p1_case1"
     objective: str = "offdiag"
     speed: float = 0.0            # bridge real_time_factor: 0 = as fast as possible
+    cpus: str = "off"             # cpu_pinning mode: off, auto or CHAIN:OTHERS (CPU lists)
     lockstep: bool = True         # planar_sim / bridge only: the experiment is always lock-stepped
     gui: bool = False
     nullspace_speed: float | None = 0.05  # rad/s (P1: 0.01 rad per 0.2 s iteration); None = file
@@ -312,8 +313,9 @@ def nodes(graph: str = "experiment", opt: GraphOptions | None = None, **options)
     return out
 
 
-def start(process_graph, spec: NodeSpec):
-    """Start one NodeSpec in a process_graph.ProcessGraph; returns its NodeProcess."""
+def start(process_graph, spec: NodeSpec, cpus=None):
+    """Start one NodeSpec in a process_graph.ProcessGraph (on ``cpus`` only, if given: see
+    cpu_pinning); returns its NodeProcess."""
     paths = spec.params_file_paths()
     if len(paths) > 1:
         raise ValueError(f"{spec.name}: process_graph takes one params file, got {paths}")
@@ -324,7 +326,7 @@ def start(process_graph, spec: NodeSpec):
     return process_graph.start_node(spec.package, spec.executable, name=spec.name,
                                     params=dict(spec.params),
                                     params_file=paths[0] if paths else None,
-                                    ready=spec.ready, timeout=spec.timeout)
+                                    ready=spec.ready, timeout=spec.timeout, cpus=cpus)
 
 
 def start_all(process_graph, specs) -> dict:

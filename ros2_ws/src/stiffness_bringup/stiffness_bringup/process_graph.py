@@ -28,7 +28,7 @@ import time
 from pathlib import Path
 from typing import Iterable, Mapping, Sequence
 
-from . import dds_profile
+from . import cpu_pinning, dds_profile
 
 #: Largest ROS_DOMAIN_ID that is valid on every platform with the default port mapping.
 MAX_DOMAIN_ID = 101
@@ -195,9 +195,13 @@ class NodeProcess:
     """One node process; output goes to a log file that can be waited on and read back."""
 
     def __init__(self, name: str, cmd: Sequence[str], env: Mapping[str, str],
-                 log_dir: str | os.PathLike | None = None):
+                 log_dir: str | os.PathLike | None = None, cpus: Sequence[int] | None = None):
+        """``cpus``: the CPUs the process runs on (cpu_pinning.pin right after the spawn,
+        before its Python has started a thread; None = inherited); a refusal is kept in
+        ``pin_error``."""
         self.name = name
         self.cmd = list(cmd)
+        self.cpus = tuple(cpus) if cpus else None
         log_dir = Path(log_dir) if log_dir else Path(tempfile.mkdtemp(prefix="nsc_logs_"))
         log_dir.mkdir(parents=True, exist_ok=True)
         self.log_path = log_dir / f"{name}.log"
@@ -205,6 +209,13 @@ class NodeProcess:
         self.proc = subprocess.Popen(self.cmd, env=dict(env), stdout=self._log,
                                      stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
                                      start_new_session=True)
+        self.pin_error = cpu_pinning.pin(self.proc.pid, self.cpus) if self.cpus else ""
+
+    def repin(self) -> str:
+        """Pin every thread of the process again (one made before the first ``pin``)."""
+        if self.cpus and self.alive:
+            self.pin_error = cpu_pinning.pin(self.proc.pid, self.cpus)
+        return self.pin_error
 
     @property
     def alive(self) -> bool:
@@ -278,14 +289,15 @@ class ProcessGraph:
         self._started = 0      # processes started so far: the next one's participant ID
 
     def start(self, name: str, cmd: Sequence[str], ready: str | None = None,
-              timeout: float = 30.0) -> NodeProcess:
+              timeout: float = 30.0, cpus: Sequence[int] | None = None) -> NodeProcess:
         """Start ``cmd`` as node process ``name``; if ``ready`` is a regex, wait for it in the log.
-        The process gets the next participant ID of this graph (dds_profile.participant_id)."""
+        The process gets the next participant ID of this graph (dds_profile.participant_id)
+        and, with ``cpus``, runs on those CPUs only (cpu_pinning)."""
         env = dict(self.env)
         env.update(dds_profile.process_env(self.env, self.log_dir,
                                            dds_profile.participant_id(self._started)))
         self._started += 1
-        proc = NodeProcess(name, cmd, env, self.log_dir)
+        proc = NodeProcess(name, cmd, env, self.log_dir, cpus)
         self.nodes[name] = proc
         if ready:
             proc.wait_for(ready, timeout)
@@ -295,10 +307,11 @@ class ProcessGraph:
                    params: Mapping[str, object] | None = None,
                    remaps: Mapping[str, str] | None = None,
                    params_file: str | os.PathLike | None = None,
-                   ready: str | None = None, timeout: float = 30.0) -> NodeProcess:
+                   ready: str | None = None, timeout: float = 30.0,
+                   cpus: Sequence[int] | None = None) -> NodeProcess:
         """``ros2 run package exe --ros-args ...`` as a managed process."""
         cmd = executable(package, exe) + ros_args(params, remaps, params_file, name)
-        return self.start(name or exe, cmd, ready, timeout)
+        return self.start(name or exe, cmd, ready, timeout, cpus)
 
     def start_python(self, name: str, code: str, ready: str | None = None,
                      timeout: float = 30.0) -> NodeProcess:

@@ -25,7 +25,8 @@ def short_run(tmp_path_factory):
     # ~9 s of robot time.
     cmd = [sys.executable, str(ROOT / "scripts" / "run_experiment.py"), "--excitation", "none",
            "--duration", "5", "--nullspace-speed", "0.4", "--speed", "0", "--out", str(out),
-           "--no-progress", "--short", "--settle", "0.2", "--identify-settle", "0.15"]
+           "--no-progress", "--short", "--settle", "0.2", "--identify-settle", "0.15",
+           "--cpus", "auto"]     # what a user's run does (the suite's default is off)
     env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST")
     proc = subprocess.run(cmd, capture_output=True, text=True, timeout=900, env=env)
     runs = sorted(out.glob("*_case1"))
@@ -55,6 +56,14 @@ def test_short_run_meets_the_acceptance_figures(short_run):
     assert set(s["cpu_per_node"]) >= {"sim_bridge", "nullspace_controller", "bag_recorder",
                                       "stiffness_identifier", "experiment_runner"}
     assert isinstance(s["speed_achieved"], float) and s["speed_achieved"] > 0
+    # --cpus auto: the lock-stepped chain on the highest CPU, every other process on the rest
+    cpus = sorted(os.sched_getaffinity(0))
+    if len(cpus) >= 2:
+        aff = s["cpu_affinity"]
+        assert aff["sim_bridge"] == aff["nullspace_controller"] == [cpus[-1]], aff
+        for name in ("bag_recorder", "stiffness_identifier", "experiment_runner"):
+            assert aff[name] == cpus[:-1], aff
+        assert "cpu pinning: " in stdout
     assert s["messages"]["per_topic"]["/joint_commands"]["lost"] == 0, s["messages"]
     # the printed side-by-side table carries P1's numbers next to ours
     assert "P1 published" in stdout and "404.9" in stdout and "identified" in stdout

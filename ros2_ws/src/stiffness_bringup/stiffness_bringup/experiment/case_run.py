@@ -29,13 +29,34 @@ from typing import Callable
 from stiffness_bringup import graphs
 from stiffness_bringup.process_graph import NodeStartError, ProcessGraph
 
-from .. import dds_profile
+from .. import cpu_pinning, dds_profile
 
 
 def parser(prog: str, doc: str) -> argparse.ArgumentParser:
-    """A case's parser: its usage is the module docstring (first paragraph as description)."""
-    return argparse.ArgumentParser(prog=prog, description=doc.split("\n\n")[0],
-                                   formatter_class=argparse.RawDescriptionHelpFormatter)
+    """A case's parser: its usage is the module docstring (first paragraph as description),
+    with the option every case has: --cpus (cpu_pinning; default $NSC_CPUS, else auto)."""
+    ap = argparse.ArgumentParser(prog=prog, description=doc.split("\n\n")[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--cpus", type=_cpus_mode, default=os.environ.get(CPUS_ENV, "auto"),
+                    metavar="auto|off|CHAIN:OTHERS",
+                    help="CPU pinning (stiffness_bringup.cpu_pinning): auto (default, or "
+                         f"${CPUS_ENV}) puts the lock-stepped bridge and controller on the "
+                         "highest CPU and the other processes on the rest; off; or explicit "
+                         "CPU lists such as 1:0")
+    return ap
+
+
+#: environment variable with the default of --cpus (the test suite sets it)
+CPUS_ENV = "NSC_CPUS"
+
+
+def _cpus_mode(text: str) -> str:
+    """--cpus: refused at parse time when malformed or naming a CPU this process may not use."""
+    try:
+        cpu_pinning.plan(text, (), os.sched_getaffinity(0))
+        return text
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
 
 
 def lockstep_parser(paper: str, doc: str, default_out: Path) -> argparse.ArgumentParser:
@@ -89,6 +110,7 @@ def start_graph(graph: ProcessGraph, opt: graphs.GraphOptions, client_class=None
     print(f"graph on ROS_DOMAIN_ID={graph.domain_id} (loopback only); logs in {graph.log_dir}")
     specs = graphs.nodes(client_class.GRAPH, opt)
     names = [spec.name for spec in specs]
+    cpus = pin_runner(opt.cpus, names)
     switch_off = switch_off and client_class.CONTROLLER in names
     split = names.index(BRIDGE) if BRIDGE in names else len(specs)
     gated = switch_off and split < len(specs) and START_GATE in specs[split].params
@@ -97,7 +119,7 @@ def start_graph(graph: ProcessGraph, opt: graphs.GraphOptions, client_class=None
         specs[split] = replace(bridge, params={**bridge.params,
                                                START_GATE: int(bridge.params[START_GATE]) + 1})
         split = len(specs)
-    started = _launch(graph, specs[:split])
+    started = _launch(graph, specs[:split], cpus)
     client = client_class(graph.domain_id)
     _wait_ready(graph, specs[:split])
     if gated:
@@ -113,8 +135,12 @@ def start_graph(graph: ProcessGraph, opt: graphs.GraphOptions, client_class=None
         client.enable(False)
     if gated:
         client.open_start_gate()
-    started += _launch(graph, specs[split:])
+    started += _launch(graph, specs[split:], cpus)
     _wait_ready(graph, specs[split:])
+    for name in started:       # a thread made before the spawn's pin (none expected)
+        error = graph.nodes[name].repin()
+        if error:
+            print(f"cpu pinning of {name} refused ({error}): it runs on any CPU")
     client.wait_for_nodes(started)
     if gated:
         client.close_start_gate()
@@ -128,11 +154,29 @@ BRIDGE = "sim_bridge"
 START_GATE = "lockstep_start_subscribers"
 
 
-def _launch(graph: ProcessGraph, specs) -> list[str]:
-    """Start the node processes of ``specs`` without waiting for them; their names."""
+def _launch(graph: ProcessGraph, specs, cpus: dict) -> list[str]:
+    """Start the node processes of ``specs`` without waiting for them (each on its ``cpus``
+    entry, if any); their names."""
     for spec in specs:
-        graphs.start(graph, replace(spec, ready=None))
+        graphs.start(graph, replace(spec, ready=None), cpus.get(spec.name))
     return [spec.name for spec in specs]
+
+
+def pin_runner(mode: str, names) -> dict:
+    """The cpu_pinning plan of ``mode`` for the graph's nodes ``names`` (printed); this process
+    (the runner) is pinned to its entry at once. {} when off (or refused: printed why)."""
+    try:
+        cpus = cpu_pinning.plan(mode, names, os.sched_getaffinity(0))
+    except ValueError as exc:
+        print(f"cpu pinning off: {exc}")
+        return {}
+    if cpus:
+        error = cpu_pinning.pin(os.getpid(), cpus[cpu_pinning.RUNNER])
+        if error:
+            print(f"cpu pinning off: the runner's pin was refused ({error})")
+            return {}
+    print(cpu_pinning.describe(cpus))
+    return cpus
 
 
 def _wait_ready(graph: ProcessGraph, specs) -> None:
@@ -186,6 +230,8 @@ class GraphRun:
     logs: dict            # log text per node
     wall_s: float         # s, start of the first node to the stop of the last
     died: str | None = None   # keep_going: the first node that died (name, exit, log tail)
+    #: CPUs each process (the nodes and ``experiment_runner``) could run on once the graph was up
+    cpu_affinity: dict | None = None
 
 
 def run_graph(out_dir: Path, opt: graphs.GraphOptions, protocol: Callable,
@@ -199,11 +245,14 @@ def run_graph(out_dir: Path, opt: graphs.GraphOptions, protocol: Callable,
     wall0 = time.monotonic()
     node = None
     died = None
+    cpus = None
     # before this process's first participant: Fast DDS reads its profiles once
     env = dds_profile.ensure(out_dir / "logs")
     with ProcessGraph(log_dir=out_dir / "logs", extra_env=env) as graph:
         try:
             node = start_graph(graph, opt, **start)
+            cpus = {name: cpu_pinning.affinity(p.pid) for name, p in graph.nodes.items()}
+            cpus[cpu_pinning.RUNNER] = cpu_pinning.affinity(os.getpid())
             if hasattr(node, "watch_processes"):
                 node.watch_processes(graph)
             result = protocol(node, graph)
@@ -218,7 +267,7 @@ def run_graph(out_dir: Path, opt: graphs.GraphOptions, protocol: Callable,
                 node.close()
         codes = stop_graph(graph)
         logs = {name: p.log() for name, p in graph.nodes.items()}
-    return GraphRun(result, codes, logs, time.monotonic() - wall0, died)
+    return GraphRun(result, codes, logs, time.monotonic() - wall0, died, cpus)
 
 
 def write_summary(out_dir: Path, summary: dict, report: str) -> None:

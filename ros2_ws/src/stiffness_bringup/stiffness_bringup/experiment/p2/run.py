@@ -148,6 +148,7 @@ def run(args, out_dir: Path) -> dict:
     settle, average = (0.25, 0.1) if args.short else (0.4, 0.3)
     opt = graphs.GraphOptions(case=CASE, objective="joint_coupling", stiffness_model="compliance",
                               nullspace_speed=None, gamma=None, speed=args.speed, gui=args.gui,
+                              cpus=getattr(args, "cpus", "off"),
                               excitation="none", identify_settle=settle,
                               identify_average=average, bag=str(out_dir / "bag"))
     done = case_run.run_graph(out_dir, opt, lambda node, graph: (*protocol(node, args), node.now()))
@@ -161,7 +162,8 @@ def run(args, out_dir: Path) -> dict:
                "identify_force": IDENTIFY_FORCE, "max_tcp_speed": MAX_TCP_SPEED,
                "max_tcp_acceleration": MAX_TCP_ACCELERATION}
     s = p2_summary.build(rec, case, model, case.K_q, ramp, identified, codes, options, offline)
-    s.update(robot_time_s=robot_time, wall_time_s=wall, estimates=rec["estimates"])
+    s.update(robot_time_s=robot_time, wall_time_s=wall, estimates=rec["estimates"],
+             cpu_affinity=done.cpu_affinity)
     objective = JointCouplingObjective(model, case.K_xd)
     try:
         figures = p2_figures.write(rec, s, offline, model, objective, out_dir)

@@ -79,6 +79,7 @@ def run(args, out_dir: Path) -> dict:
               "compliance_model": args.compliance_model,
               "approach_time": float(args.approach), "settle_time": float(args.start_settle)}
     opt = graphs.GraphOptions(case="p3", speed=args.speed, gui=args.gui,
+                              cpus=getattr(args, "cpus", "off"),
                               identify_settle=args.settle, identify_average=args.average,
                               bag=str(out_dir / "bag"), extra={"vsa_plan_controller": stream})
     popt = P3Options(force=force, settle=args.settle, average=args.average,
@@ -106,7 +107,8 @@ def run(args, out_dir: Path) -> dict:
                 "vsa_rate_max": float(robot_vsa("vsa3r").get("stiffness_rate_max", 5.0)),
                 "robot_time_s": robot_time, "wall_time_s": wall,
                 "speed_achieved": accounting.speed_achieved(robot_time, wall),
-                "bridge": bridge, "exit_codes": codes, "bag": "bag/", "events": rec.events}
+                "bridge": bridge, "exit_codes": codes, "bag": "bag/", "events": rec.events,
+                "cpu_affinity": done.cpu_affinity}
     summary = sm.build(rec, vcase, knots, settings, eq7)
     try:
         summary["figures"] = fg.plot(summary, rec.tracking, out_dir)

@@ -10,92 +10,82 @@ field at its default (empty strings and sequences). The outline points are one f
 
 CDR (XCDR1, little endian): the 4-byte encapsulation header 00 01 00 00, then each primitive
 aligned to its size counted from the end of that header; a string is uint32 length (with the
-NUL) + bytes + NUL; a sequence is uint32 count + elements; bool one byte. The node checks the
-bytes against rclpy's deserialization of the same scene when it starts
-(``StiffnessMarkers``); if they differ it publishes ordinary messages. Units as the messages'
-(m, s, quaternion, RGBA in [0, 1]).
+NUL) + bytes + NUL; a sequence is uint32 count + elements; bool one byte. Each Marker is one
+``Struct.pack`` (~3 us): its layout, padding included, depends only on its string lengths, its
+point count and its start offset modulo 8, so its Struct is cached on those
+(:func:`_marker_struct`). The node checks the bytes against rclpy's deserialization of the same
+scene when it starts (``StiffnessMarkers``); if they differ it publishes ordinary messages.
+Units as the messages' (m, s, quaternion, RGBA in [0, 1]).
 """
 from __future__ import annotations
 
 import struct
+from functools import lru_cache
 
 import numpy as np
 
-_ORIGIN = 4
-_U32 = struct.Struct("<I")
-_I32 = struct.Struct("<i")
+_HEADER = b"\x00\x01\x00\x00"
 _STAMP = struct.Struct("<iI")
-_POSE_SCALE = struct.Struct("<10d")
-_COLOR = struct.Struct("<4f")
-_ZERO_STAMP = _STAMP.pack(0, 0)
+_U32 = struct.Struct("<I")
+# the constant fields between points and text, starting 4-aligned: colors [], texture_resource
+# "", texture (header: stamp 0 + frame_id "", format "", data []), uv_coordinates []
+_AFTER_POINTS = struct.pack("<II4xiII4xI4xII", 0, 1, 0, 0, 1, 1, 0, 0)
+# the constant fields after text, starting 4-aligned: mesh_resource "", mesh_file (filename
+# "", data []), mesh_use_embedded_materials false
+_AFTER_TEXT = struct.pack("<I4xI4xIx", 1, 1, 0)
+_POSE_END = 10 * 8 + 4 * 4 + 8 + 1     # pose + scale (10 float64), color (4 float32),
+#                                          lifetime (int32 + uint32), frame_locked (bool)
 
 
-class _Encoder:
-    def __init__(self):
-        self.buf = bytearray(b"\x00\x01\x00\x00")
+def _pad(offset: int, size: int) -> int:
+    return -offset % size
 
-    def align(self, size: int) -> None:
-        pad = (-(len(self.buf) - _ORIGIN)) % size
-        if pad:
-            self.buf += b"\x00" * pad
 
-    def u32(self, value: int) -> None:
-        self.align(4)
-        self.buf += _U32.pack(value)
+@lru_cache(maxsize=512)
+def _marker_struct(at: int, head: int, ns: int, points: int, text: int) -> struct.Struct:
+    """The Struct of one Marker written at CDR offset ``at`` modulo 8 (where the previous one
+    ended), leading alignment included, for a header (stamp + frame_id) of ``head`` bytes, an ns
+    of ``ns`` and a text of ``text`` bytes and ``points`` points."""
+    p_head = _pad(at, 4)
+    o = at + p_head + head
+    p_ns = _pad(o, 4)
+    o += p_ns + 4 + ns + 1
+    p_id = _pad(o, 4)
+    o += p_id + 12
+    p_pose = _pad(o, 8)
+    o += p_pose + _POSE_END
+    p_count = _pad(o, 4)
+    o += p_count + 4
+    p_pts = _pad(o, 8) if points else 0
+    o += p_pts + 24 * points + len(_AFTER_POINTS) + 4 + text + 1
+    return struct.Struct(f"<{p_head}x{head}s{p_ns}xI{ns + 1}s{p_id}x3i{p_pose}x10d4f8s?"
+                         f"{p_count}xI{p_pts}x{24 * points}s{len(_AFTER_POINTS)}s"
+                         f"I{text + 1}s{_pad(o, 4)}x{len(_AFTER_TEXT)}s")
 
-    def string(self, data: bytes) -> None:
-        self.u32(len(data) + 1)
-        self.buf += data
-        self.buf += b"\x00"
 
-    def header(self, stamp: bytes, frame: bytes) -> None:
-        self.align(4)
-        self.buf += stamp
-        self.string(frame)
+def _marker(item, kind: int, head: bytes, life: bytes, at: int) -> bytes:
+    """One Marker of scene ``item`` written at CDR offset ``at`` (see :func:`_marker_struct`);
+    ``head`` = its header (stamp + frame_id) and ``life`` = its lifetime, both packed."""
+    ns, text = item.ns.encode(), item.text.encode()
+    n = 0 if item.points is None else len(item.points)
+    pts = np.ascontiguousarray(item.points, dtype="<f8").tobytes() if n else b""
+    return _marker_struct(at % 8, len(head), len(ns), n, len(text)).pack(
+        head, len(ns) + 1, ns, int(item.id), kind, 0,                   # action ADD
+        *item.position.tolist(), *item.orientation.tolist(), *item.scale.tolist(),
+        *item.color, life, False, n, pts, _AFTER_POINTS, len(text) + 1, text, _AFTER_TEXT)
 
 
 def encode_markers(items, kinds: dict, frame_id: str, sec: int, nanosec: int,
                    lifetime: float) -> bytes:
     """The MarkerArray of scene ``items`` (marker_scene.SceneItem), stamped (sec, nanosec),
     in ``frame_id``, each living ``lifetime`` s; ``kinds`` maps an item kind to Marker.type."""
-    enc = _Encoder()
-    stamp = _STAMP.pack(sec, nanosec)
     frame = frame_id.encode()
+    head = _STAMP.pack(sec, nanosec) + _U32.pack(len(frame) + 1) + frame + b"\x00"
     life_sec = int(lifetime)
     life = _STAMP.pack(life_sec, int(round((lifetime - life_sec) * 1e9)))
-    enc.u32(len(items))
+    parts = [_HEADER, _U32.pack(len(items))]
+    at = 4                                         # offsets count from the end of _HEADER
     for item in items:
-        enc.header(stamp, frame)
-        enc.string(item.ns.encode())
-        enc.align(4)
-        enc.buf += _I32.pack(int(item.id))
-        enc.buf += _I32.pack(kinds[item.kind])
-        enc.buf += _I32.pack(0)                        # action ADD
-        enc.align(8)
-        p, o, s = item.position, item.orientation, item.scale
-        enc.buf += _POSE_SCALE.pack(float(p[0]), float(p[1]), float(p[2]), float(o[0]),
-                                    float(o[1]), float(o[2]), float(o[3]), float(s[0]),
-                                    float(s[1]), float(s[2]))
-        c = item.color
-        enc.buf += _COLOR.pack(float(c[0]), float(c[1]), float(c[2]), float(c[3]))
-        enc.buf += life
-        enc.buf += b"\x00"                             # frame_locked
-        if item.points is not None and len(item.points):
-            pts = np.ascontiguousarray(item.points, dtype="<f8")
-            enc.u32(pts.shape[0])
-            enc.align(8)
-            enc.buf += pts.tobytes()
-        else:
-            enc.u32(0)
-        enc.u32(0)                                     # colors
-        enc.string(b"")                                # texture_resource
-        enc.header(_ZERO_STAMP, b"")                   # texture: header, format, data
-        enc.string(b"")
-        enc.u32(0)
-        enc.u32(0)                                     # uv_coordinates
-        enc.string(item.text.encode())
-        enc.string(b"")                                # mesh_resource
-        enc.string(b"")                                # mesh_file: filename, data
-        enc.u32(0)
-        enc.buf += b"\x00"                             # mesh_use_embedded_materials
-    return bytes(enc.buf)
+        parts.append(_marker(item, kinds[item.kind], head, life, at))
+        at += len(parts[-1])
+    return b"".join(parts)

@@ -6,11 +6,14 @@ modelled K_x at q_cmd by both models, the K_xd in effect and the last valid iden
 ``marker_scale`` m of semi-axis per N/m of principal stiffness. Nothing is published before the
 controller has started (no model yet). Runs in the executor thread on a copy of the model (own
 Pinocchio data) and copies of q_cmd, K_q, K_xd taken in O(1) (``CommandIntegrator.capture``: the
-lock is held for a few reads only): the control loop is never disturbed. Each marker lives 3 periods (min 1 s), so a stiffness
-that stops being available disappears. The MarkerArray goes out as CDR bytes written by
-:mod:`.marker_cdr` (no Marker/Point messages built: ~1.1 ms less per publish), once a sample
-scene's bytes were found to deserialize to exactly the messages :func:`to_marker` builds;
-otherwise (logged) as those messages.
+lock is held for a few reads only): the control loop is never disturbed. Each marker lives 3
+periods (min 1 s), so a stiffness that stops being available disappears. The MarkerArray goes out
+as CDR bytes written by :mod:`.marker_cdr` (no Marker/Point messages built: ~1.1 ms less per
+publish), once a sample scene's bytes were found to deserialize to exactly the messages
+:func:`to_marker` builds; otherwise (logged) as those messages. The tool position and both
+models' K_x are computed again only when q_cmd or K_q changed, a shape only when its matrix did:
+one publication costs ~60 us of the executor thread with the arm at rest, ~250 us while it moves
+(scripts/bench_markers.py).
 """
 from __future__ import annotations
 
@@ -95,6 +98,8 @@ class StiffnessMarkers:
         self.identified = None            # (K, axes, method) of the last valid estimate
         self._skip_logged: set[str] = set()
         self._model_of = self._model_copy = None
+        # the last (p, K_x's) of _tool_stiffness, of the integrator and (q, K_q) bytes it had
+        self._models_of = self._models_key = self._models = None
         self.clock_check = ClockCheck(node.get_name(), node.get_logger().warning)
         qos = QoSProfile(depth=5, reliability=ReliabilityPolicy.RELIABLE)
         self.pub = node.create_publisher(MarkerArray, TOPIC, qos)
@@ -125,6 +130,19 @@ class StiffnessMarkers:
             self._model_of, self._model_copy = integ, model
         return self._model_copy
 
+    def _tool_stiffness(self, integ, q, K_q, x_d) -> tuple[np.ndarray, dict]:
+        """(tool position p (3,) m, {"compliance"|"paper": K_x (N/m)}) at q; the previous call's
+        again (the same objects, never written) while the integrator, q and K_q are the same."""
+        key = (q.tobytes(), K_q.tobytes())
+        if integ is not self._models_of or key != self._models_key:
+            model = self._model(integ)
+            J = model.jacobian(q)
+            p = model.placement_and_error(x_d)[1]    # the tool position J's kinematics computed
+            self._models = p, {"compliance": compliance_stiffness(J, K_q),
+                               "paper": paper_stiffness(J, K_q)}
+            self._models_of, self._models_key = integ, key
+        return self._models
+
     def scene(self):
         """The current scene, or None before the controller has started."""
         integ = getattr(self.rt, "integrator", None)
@@ -132,13 +150,9 @@ class StiffnessMarkers:
             return None
         # a consistent set of references (O(1) under the integrator's lock: the loop replaces
         # these arrays, never writes them in place), copied outside the lock
-        q, K_q, active, _, K_xd, _ = integ.capture()
-        q, K_q, K_xd = q.copy(), K_q.copy(), K_xd.copy()
-        model = self._model(integ)
-        J = model.jacobian(q)
-        _, p = model.pose(q)
-        models = {"compliance": compliance_stiffness(J, K_q), "paper": paper_stiffness(J, K_q)}
-        return build_scene(p, self.rt.task_axes, models, K_xd, self.identified,
+        q, K_q, active, x_d, K_xd, _ = integ.capture()
+        p, models = self._tool_stiffness(integ, q.copy(), K_q.copy(), x_d)
+        return build_scene(p, self.rt.task_axes, models, K_xd.copy(), self.identified,
                            active_model=active, scale=self.scale)
 
     def publish(self) -> None:

@@ -9,15 +9,22 @@ with a text label at the tip of its major axis; a small sphere at the tool and t
 outlines (``line_strip``: points in the shape's local frame, pose = centre + orientation), 3-D
 tasks ellipsoids (``sphere``: per-axis diameters 2 a_i, orientation of the eigenvectors).
 The ROS glue (ros/stiffness_markers.py) turns each :class:`SceneItem` into one Marker.
+
+A scene is rebuilt at every marker update (10 Hz, in the node's executor thread): ~25 us when
+every matrix was drawn before, ~40 us more per new one. A shape's centre-free part comes from
+:func:`stiffness_ellipsoid.local_shape` (cached per matrix); the items' arrays that never change
+are shared, read-only module constants; items are immutable (named tuples).
 """
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Mapping, Sequence
+from functools import lru_cache
+from typing import Mapping, NamedTuple, Sequence
 
 import numpy as np
 
-from .stiffness_ellipsoid import DEFAULT_SCALE, StiffnessShape, shape_reason, stiffness_shape
+from .stiffness_ellipsoid import (DEFAULT_SCALE, LocalShape, StiffnessShape, local_shape,
+                                  read_only)
 
 AXIS_LENGTH = 0.15          # m, base-axes arrows
 TOOL_DIAMETER = 0.02        # m
@@ -30,12 +37,15 @@ STYLES = {
     "desired": ("K_xd target", (0.1, 0.75, 0.2, 0.9)),
     "identified": ("K_x identified", (0.85, 0.1, 0.7, 0.9)),
 }
-_IDENTITY = np.array([0.0, 0.0, 0.0, 1.0])
+_IDENTITY = read_only([0.0, 0.0, 0.0, 1.0])
+_LINE_SCALE = read_only([LINE_WIDTH, 0.0, 0.0])
+_TEXT_SCALE = read_only([0.0, 0.0, TEXT_HEIGHT])
+_TOOL_SCALE = read_only(np.full(3, TOOL_DIAMETER))
+_TOOL_COLOR = (0.2, 0.2, 0.2, 1.0)
 
 
-@dataclass(frozen=True)
-class SceneItem:
-    """One drawable: kind in sphere | line_strip | arrow | text; ns/id identify it."""
+class SceneItem(NamedTuple):
+    """One drawable (immutable): kind in sphere | line_strip | arrow | text; ns/id identify it."""
 
     kind: str
     ns: str
@@ -56,32 +66,41 @@ class Scene:
     skipped: dict[str, str] = field(default_factory=dict)    # name -> why it is not drawn
 
 
-def _stiffness_items(name: str, K: np.ndarray, axes: Sequence[str], center, scale: float,
+def _stiffness_items(name: str, K: np.ndarray, local: LocalShape, center: np.ndarray,
                      label: str, color: tuple) -> list[SceneItem]:
-    shape = stiffness_shape(K, axes, center, scale)
-    if shape.planar:
-        body = SceneItem("line_strip", name, 0, shape.center, shape.quaternion,
-                         np.array([LINE_WIDTH, 0.0, 0.0]), color, points=shape.outline(),
-                         shape=shape, matrix=np.asarray(K, dtype=float))
+    shape = local.at(center)
+    if local.planar:
+        body = SceneItem("line_strip", name, 0, center, local.quaternion, _LINE_SCALE, color,
+                         points=local.outline, shape=shape, matrix=K)
     else:
-        faded = color[:3] + (0.35,)
-        body = SceneItem("sphere", name, 0, shape.center, shape.quaternion,
-                         2.0 * shape.semi_axes, faded, shape=shape, matrix=np.asarray(K, float))
-    tip = shape.center + shape.axes[:, 0] * shape.semi_axes[0]
-    text = SceneItem("text", name, 1, tip, _IDENTITY, np.array([0.0, 0.0, TEXT_HEIGHT]), color,
-                     text=f"{label}: {', '.join(f'{v / 1e3:.1f}' for v in shape.eigenvalues)} N/mm")
+        body = SceneItem("sphere", name, 0, center, local.quaternion, 2.0 * local.semi_axes,
+                         color[:3] + (0.35,), shape=shape, matrix=K)
+    text = SceneItem("text", name, 1, center + local.tip_offset, _IDENTITY, _TEXT_SCALE, color,
+                     text=f"{label}: {_principal_text(local)} N/mm")
     return [body, text]
 
 
-def base_axes() -> list[SceneItem]:
+@lru_cache(maxsize=16)
+def _principal_text(local: LocalShape) -> str:
+    """The principal stiffnesses of a shape as its label shows them, N/mm (cached with it)."""
+    return ", ".join(f"{v / 1e3:.1f}" for v in local.eigenvalues.tolist())
+
+
+def _base_axes() -> tuple[SceneItem, ...]:
     colors = ((1.0, 0.0, 0.0, 1.0), (0.0, 0.8, 0.0, 1.0), (0.0, 0.3, 1.0, 1.0))
-    out = []
-    for i, c in enumerate(colors):
-        tip = np.zeros(3)
-        tip[i] = AXIS_LENGTH
-        out.append(SceneItem("arrow", "base axes", i, np.zeros(3), _IDENTITY,
-                             np.array([0.008, 0.016, 0.03]), c, points=np.array([np.zeros(3), tip])))
-    return out
+    origin = read_only(np.zeros(3))
+    arrow = read_only([0.008, 0.016, 0.03])      # m: shaft diameter, head diameter, head length
+    return tuple(SceneItem("arrow", "base axes", i, origin, _IDENTITY, arrow, c,
+                           points=read_only([np.zeros(3), AXIS_LENGTH * np.eye(3)[i]]))
+                 for i, c in enumerate(colors))
+
+
+_BASE_AXES = _base_axes()
+
+
+def base_axes() -> list[SceneItem]:
+    """The three base-axes arrows (shared, read-only items)."""
+    return list(_BASE_AXES)
 
 
 def build_scene(tool_position: Sequence[float], axes: Sequence[str],
@@ -92,8 +111,7 @@ def build_scene(tool_position: Sequence[float], axes: Sequence[str],
     ``axes``, ``desired`` K_xd over ``axes``, ``identified`` (K, its axes, method) or None."""
     scene = Scene(base_axes())
     p = np.asarray(tool_position, dtype=float).reshape(3)
-    scene.items.append(SceneItem("sphere", "tool", 0, p, _IDENTITY, np.full(3, TOOL_DIAMETER),
-                                 (0.2, 0.2, 0.2, 1.0)))
+    scene.items.append(SceneItem("sphere", "tool", 0, p, _IDENTITY, _TOOL_SCALE, _TOOL_COLOR))
     wanted: list[tuple[str, np.ndarray | None, Sequence[str], str]] = []
     for name in ("compliance", "paper"):
         label = STYLES[name][0] + (" [controller]" if name == active_model else "")
@@ -106,9 +124,10 @@ def build_scene(tool_position: Sequence[float], axes: Sequence[str],
         if K is None:
             scene.skipped[name] = "not available"
             continue
-        reason = shape_reason(K, k_axes)
-        if reason:
-            scene.skipped[name] = reason
+        K = np.asarray(K, dtype=float)
+        local = local_shape(K, k_axes, scale)
+        if isinstance(local, str):
+            scene.skipped[name] = local
             continue
-        scene.items += _stiffness_items(name, K, k_axes, p, scale, label, STYLES[name][1])
+        scene.items += _stiffness_items(name, K, local, p, label, STYLES[name][1])
     return scene

@@ -28,3 +28,15 @@ def pytest_collection_modifyitems(session, config, items) -> None:
     rank = {path: i for i, path in enumerate(weight)}
     items.sort(key=lambda it: (weight[it.nodeid.split("::", 1)[0]],
                                rank[it.nodeid.split("::", 1)[0]]))
+
+
+def pytest_configure(config) -> None:
+    """Each xdist worker's lock-stepped chains (bridge + controller) on a CPU of their own:
+    ``$NSC_CHAIN_CPUS`` (stiffness_bringup.cpu_pinning.chain_cpus) = worker index mod CPUs; the
+    other processes are free. Two graphs at once then never put their chains on the same CPU
+    (the suite ran 6-7 % faster so). Unless NSC_CHAIN_CPUS is set already or one CPU is all."""
+    import os
+    worker = os.environ.get("PYTEST_XDIST_WORKER", "")
+    cpus = sorted(os.sched_getaffinity(0))
+    if worker.startswith("gw") and len(cpus) > 1 and "NSC_CHAIN_CPUS" not in os.environ:
+        os.environ["NSC_CHAIN_CPUS"] = str(cpus[int(worker[2:]) % len(cpus)])

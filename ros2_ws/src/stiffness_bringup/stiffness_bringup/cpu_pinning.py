@@ -22,6 +22,12 @@ Modes (the runner's ``--cpus``):
   other process of the graph (and the runner) on the remaining ones; with one CPU, off;
 - ``CHAIN:OTHERS``: explicit CPU lists (``taskset -c`` syntax: ``1:0``, ``3:0-2,4``).
 The chain is ``CHAIN_NODES`` (the bridge and whichever controller answers its joint_states).
+
+``$NSC_CHAIN_CPUS`` (a CPU list): every chain node a ``process_graph.ProcessGraph`` starts with no
+CPUs of its own runs there (``chain_cpus``). The test suite gives each of its two xdist workers one
+CPU so (conftest.py): the two graphs' chains stay apart, everything else is free. Measured, the
+README's test command, alternating: 4:18 / 4:28 of tests (user CPU 6:29 / 6:51) against 4:34 /
+4:49 (7:01 / 7:23) without it.
 Affinity is per thread on Linux: ``pin`` sets every current thread of a process; threads made
 later inherit from the thread that makes them.
 """
@@ -35,6 +41,22 @@ CHAIN_NODES = ("sim_bridge", "nullspace_controller", "vsa_plan_controller")
 #: the plan's key for the process that starts the graph (the experiment runner)
 RUNNER = "experiment_runner"
 MODES = ("auto", "off")
+
+
+#: environment variable: the CPUs of every chain node a ProcessGraph starts without its own
+CHAIN_ENV = "NSC_CHAIN_CPUS"
+
+
+def chain_cpus(name: str, environ) -> tuple[tuple[int, ...] | None, str]:
+    """(CPUs, '') for a process ``name`` of the chain when ``environ`` has ``CHAIN_ENV``;
+    (None, '') for any other process or without it; (None, reason) when its value is malformed."""
+    text = environ.get(CHAIN_ENV, "")
+    if not text or name not in CHAIN_NODES:
+        return None, ""
+    try:
+        return parse_cpu_list(text), ""
+    except ValueError as exc:
+        return None, f"${CHAIN_ENV} ignored: {exc}"
 
 
 def parse_cpu_list(text: str) -> tuple[int, ...]:

@@ -292,7 +292,12 @@ class ProcessGraph:
               timeout: float = 30.0, cpus: Sequence[int] | None = None) -> NodeProcess:
         """Start ``cmd`` as node process ``name``; if ``ready`` is a regex, wait for it in the log.
         The process gets the next participant ID of this graph (dds_profile.participant_id)
-        and, with ``cpus``, runs on those CPUs only (cpu_pinning)."""
+        and, with ``cpus``, runs on those CPUs only (cpu_pinning; a node of the lock-stepped
+        chain without ``cpus`` gets $NSC_CHAIN_CPUS if set: cpu_pinning.chain_cpus)."""
+        if cpus is None:
+            cpus, why = cpu_pinning.chain_cpus(name, os.environ)
+            if why:
+                print(f"process_graph: {why}", file=sys.stderr)
         env = dict(self.env)
         env.update(dds_profile.process_env(self.env, self.log_dir,
                                            dds_profile.participant_id(self._started)))

@@ -90,3 +90,26 @@ def test_node_process_starts_on_its_cpus(tmp_path):
         assert proc.repin() == ""
     finally:
         proc.stop(timeout=2)
+
+
+def test_chain_cpus_come_from_the_environment_for_chain_nodes_only():
+    env = {cp.CHAIN_ENV: "1"}
+    assert cp.chain_cpus("sim_bridge", env) == ((1,), "")
+    assert cp.chain_cpus("vsa_plan_controller", env) == ((1,), "")
+    assert cp.chain_cpus("bag_recorder", env) == (None, "")
+    assert cp.chain_cpus("sim_bridge", {}) == (None, "")
+    cpus, why = cp.chain_cpus("sim_bridge", {cp.CHAIN_ENV: "one"})
+    assert cpus is None and "NSC_CHAIN_CPUS ignored" in why and "not N or N-M" in why
+
+
+@pytest.mark.skipif(len(os.sched_getaffinity(0)) < 2, reason="needs two allowed CPUs")
+def test_a_graph_puts_its_chain_nodes_on_the_chain_cpus(monkeypatch, tmp_path):
+    from stiffness_bringup.process_graph import ProcessGraph
+    cpu = max(os.sched_getaffinity(0))
+    monkeypatch.setenv(cp.CHAIN_ENV, str(cpu))
+    code = "import time; print('up', flush=True); time.sleep(30)"
+    with ProcessGraph(log_dir=tmp_path) as graph:
+        bridge = graph.start("sim_bridge", [sys.executable, "-c", code], ready="up")
+        other = graph.start("bag_recorder", [sys.executable, "-c", code], ready="up")
+        assert cp.affinity(bridge.pid) == (cpu,)
+        assert cp.affinity(other.pid) == tuple(sorted(os.sched_getaffinity(0)))

@@ -24,5 +24,6 @@ setup(
     license="Apache-2.0",
     entry_points={"console_scripts": [
         "experiment_graph = stiffness_bringup.launch_graph:main",
+        "node_container = stiffness_bringup.node_container:main",
     ]},
 )

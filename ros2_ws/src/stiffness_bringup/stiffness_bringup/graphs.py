@@ -182,6 +182,7 @@ class GraphOptions:
     objective: str = "offdiag"
     speed: float = 0.0            # bridge real_time_factor: 0 = as fast as possible
     cpus: str = "off"             # cpu_pinning mode: off, auto or CHAIN:OTHERS (CPU lists)
+    compose: bool = False         # the bridge and its controller in one node container
     lockstep: bool = True         # planar_sim / bridge only: the experiment is always lock-stepped
     gui: bool = False
     nullspace_speed: float | None = 0.05  # rad/s (P1: 0.01 rad per 0.2 s iteration); None = file
@@ -316,6 +317,27 @@ def nodes(graph: str = "experiment", opt: GraphOptions | None = None, **options)
 def start(process_graph, spec: NodeSpec, cpus=None):
     """Start one NodeSpec in a process_graph.ProcessGraph (on ``cpus`` only, if given: see
     cpu_pinning); returns its NodeProcess."""
+    paths = _checked_params_files(spec)
+    return process_graph.start_node(spec.package, spec.executable, name=spec.name,
+                                    params=dict(spec.params),
+                                    params_file=paths[0] if paths else None,
+                                    ready=spec.ready, timeout=spec.timeout, cpus=cpus)
+
+
+def start_composed(process_graph, name: str, specs, cpus=None) -> list:
+    """Start several NodeSpecs as nodes of one node container ``name`` (composition) in a
+    process_graph.ProcessGraph; returns their MemberProcess views."""
+    members = []
+    for spec in specs:
+        paths = _checked_params_files(spec)
+        members.append({"package": spec.package, "exe": spec.executable, "name": spec.name,
+                        "params": dict(spec.params), "params_file": paths[0] if paths else None,
+                        "ready": spec.ready})
+    return process_graph.start_container(name, members, timeout=max(s.timeout for s in specs),
+                                         cpus=cpus)
+
+
+def _checked_params_files(spec: NodeSpec) -> list[Path]:
     paths = spec.params_file_paths()
     if len(paths) > 1:
         raise ValueError(f"{spec.name}: process_graph takes one params file, got {paths}")
@@ -323,10 +345,7 @@ def start(process_graph, spec: NodeSpec, cpus=None):
         if not path.exists():
             raise FileNotFoundError(f"{spec.name}: params file {path} not found "
                                     "(run scripts/setup.sh)")
-    return process_graph.start_node(spec.package, spec.executable, name=spec.name,
-                                    params=dict(spec.params),
-                                    params_file=paths[0] if paths else None,
-                                    ready=spec.ready, timeout=spec.timeout, cpus=cpus)
+    return paths
 
 
 def start_all(process_graph, specs) -> dict:

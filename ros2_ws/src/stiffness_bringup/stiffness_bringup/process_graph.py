@@ -28,7 +28,7 @@ import time
 from pathlib import Path
 from typing import Iterable, Mapping, Sequence
 
-from . import cpu_pinning, dds_profile
+from . import composition, cpu_pinning, dds_profile
 
 #: Largest ROS_DOMAIN_ID that is valid on every platform with the default port mapping.
 MAX_DOMAIN_ID = 101
@@ -68,6 +68,28 @@ def proc_usage(pid: int) -> Usage | None:
     except (OSError, ValueError, IndexError):
         return None
     return Usage(cpu, rss, now)
+
+
+def thread_usage(pid: int, members: int) -> list[float] | None:
+    """CPU time [s] of ``pid``'s threads per member of a node container (composition's thread
+    names), the container's own threads (main, Fast DDS) last: ``members + 1`` entries; None
+    if the process is gone."""
+    out = [0.0] * (members + 1)
+    try:
+        tids = os.listdir(f"/proc/{pid}/task")
+    except OSError:
+        return None
+    for tid in tids:
+        try:
+            with open(f"/proc/{pid}/task/{tid}/stat", "rb") as f:
+                stat = f.read().decode(errors="replace")
+        except OSError:
+            continue                    # the thread ended meanwhile
+        comm = stat[stat.index("(") + 1:stat.rindex(")")]
+        rest = stat[stat.rindex(")") + 2:].split()
+        index = composition.member_of(comm, members)
+        out[members if index is None else index] += (int(rest[11]) + int(rest[12])) / _CLK_TCK
+    return out
 
 
 def cpu_fractions(before: Mapping[str, Usage | None],
@@ -210,6 +232,8 @@ class NodeProcess:
                                      stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
                                      start_new_session=True)
         self.pin_error = cpu_pinning.pin(self.proc.pid, self.cpus) if self.cpus else ""
+        #: signals sent through a MemberProcess (each once per container)
+        self.signalled: set[int] = set()
 
     def repin(self) -> str:
         """Pin every thread of the process again (one made before the first ``pin``)."""
@@ -276,6 +300,54 @@ class NodeProcess:
         return self.proc.returncode
 
 
+class MemberProcess:
+    """One node of a node container, seen like a NodeProcess: the container's process, log and
+    signals (stopping one member stops the container once), and the CPU of the member's own
+    threads (``usage``; resident memory is the whole container's)."""
+
+    def __init__(self, container: NodeProcess, index: int, members: int, name: str):
+        self.container, self.index, self.members, self.name = container, index, members, name
+
+    proc = property(lambda self: self.container.proc)
+    pid = property(lambda self: self.container.pid)
+    alive = property(lambda self: self.container.alive)
+    cpus = property(lambda self: self.container.cpus)
+    pin_error = property(lambda self: self.container.pin_error)
+    log_path = property(lambda self: self.container.log_path)
+
+    def usage(self) -> Usage | None:
+        base = self.container.usage()
+        per = thread_usage(self.container.pid, self.members) if base is not None else None
+        return None if per is None else Usage(per[self.index], base.rss_bytes, base.wall_s)
+
+    def shared_usage(self) -> Usage | None:
+        """The container's own threads (its executor in the main thread, Fast DDS's)."""
+        base = self.container.usage()
+        per = thread_usage(self.container.pid, self.members) if base is not None else None
+        return None if per is None else Usage(per[-1], base.rss_bytes, base.wall_s)
+
+    def log(self) -> str:
+        return self.container.log()
+
+    def log_tail(self, lines: int = 40) -> str:
+        return self.container.log_tail(lines)
+
+    def wait_for(self, pattern: str, timeout: float = 30.0) -> re.Match:
+        return self.container.wait_for(pattern, timeout)
+
+    def repin(self) -> str:
+        return self.container.repin()
+
+    def send_signal(self, sig: int) -> None:
+        """Once per signal for the whole container (its members stop together)."""
+        if sig not in self.container.signalled:
+            self.container.signalled.add(sig)
+            self.container.send_signal(sig)
+
+    def stop(self, timeout: float = 10.0, sig: int = signal.SIGINT) -> int:
+        return self.container.stop(timeout, sig)
+
+
 class ProcessGraph:
     """A set of node processes sharing one private DDS domain; a context manager that always
     stops every process it started (also on exceptions and KeyboardInterrupt)."""
@@ -285,7 +357,9 @@ class ProcessGraph:
         self.domain_id, self._domain_lock = reserve_domain_id(domain_id)
         self.log_dir = Path(log_dir) if log_dir else Path(tempfile.mkdtemp(prefix="nsc_graph_"))
         self.env = ros_env(self.domain_id, extra_env)
-        self.nodes: dict[str, NodeProcess] = {}
+        self.nodes: dict[str, NodeProcess | MemberProcess] = {}
+        #: node containers by name (their nodes are in ``nodes`` as MemberProcess)
+        self.containers: dict[str, NodeProcess] = {}
         self._started = 0      # processes started so far: the next one's participant ID
 
     def start(self, name: str, cmd: Sequence[str], ready: str | None = None,
@@ -318,14 +392,65 @@ class ProcessGraph:
         cmd = executable(package, exe) + ros_args(params, remaps, params_file, name)
         return self.start(name or exe, cmd, ready, timeout, cpus)
 
+    def start_container(self, name: str, members: Sequence[Mapping[str, object]],
+                        timeout: float = 30.0,
+                        cpus: Sequence[int] | None = None) -> list[MemberProcess]:
+        """Start several nodes in one process (``ros2 run stiffness_bringup node_container``,
+        see composition): ``members`` are start_node's keyword arguments per node (package,
+        exe, name, params, remaps, params_file, ready). The container is ``containers[name]``;
+        each node is ``nodes[node name]`` (a MemberProcess); each ``ready`` is waited for in
+        turn. ``cpus`` (or $NSC_CHAIN_CPUS when every member is of the chain) as in start."""
+        parts = []
+        for m in members:
+            parts.append(composition.Member(
+                f"{m['package']}/{m['exe']}",
+                tuple(ros_args(m.get("params"), m.get("remaps"), m.get("params_file"),
+                               m.get("name")))))
+        names = [str(m.get("name") or m["exe"]) for m in members]
+        if cpus is None:
+            chain = [cpu_pinning.chain_cpus(n, os.environ) for n in names]
+            if all(c for c, _ in chain) and len({tuple(c) for c, _ in chain}) == 1:
+                cpus = chain[0][0]
+        container = self.start(name, executable("stiffness_bringup", "node_container")
+                               + composition.command(parts), cpus=cpus if cpus else ())
+        self.containers[name] = container
+        views = []
+        for index, node_name in enumerate(names):
+            view = MemberProcess(container, index, len(names), node_name)
+            self.nodes[node_name] = view
+            views.append(view)
+        del self.nodes[name]
+        for m in members:
+            if m.get("ready"):
+                container.wait_for(str(m["ready"]), timeout)
+        return views
+
     def start_python(self, name: str, code: str, ready: str | None = None,
                      timeout: float = 30.0) -> NodeProcess:
         """Run inline Python ``code`` as a process of the graph (used by tests and probes)."""
         return self.start(name, [sys.executable, "-c", code], ready, timeout)
 
     def usage(self) -> dict[str, Usage | None]:
-        """{node name: Usage} of every node process now (see :func:`cpu_fractions`)."""
-        return {name: p.usage() for name, p in self.nodes.items()}
+        """{node name: Usage} of every node process now (see :func:`cpu_fractions`); a node
+        of a container counts its own threads, and the container's name its shared ones."""
+        out = {name: p.usage() for name, p in self.nodes.items()}
+        for name, container in self.containers.items():
+            view = next((v for v in self.nodes.values()
+                         if isinstance(v, MemberProcess) and v.container is container), None)
+            if view is not None:
+                out[name] = view.shared_usage()
+        return out
+
+    def processes(self) -> dict[str, list[str]]:
+        """{process name: the node names it runs}: a node container lists its nodes."""
+        out: dict[str, list[str]] = {}
+        for name, p in self.nodes.items():
+            if isinstance(p, MemberProcess):
+                owner = next(n for n, c in self.containers.items() if c is p.container)
+                out.setdefault(owner, []).append(name)
+            else:
+                out[name] = [name]
+        return out
 
     def dead(self) -> list[NodeProcess]:
         return [p for p in self.nodes.values() if not p.alive]

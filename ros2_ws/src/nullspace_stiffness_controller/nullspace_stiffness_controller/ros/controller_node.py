@@ -86,8 +86,10 @@ LOCKSTEP_DEPTH = 1000
 class NullspaceController(Node):
     """Wires topics, services and parameters to a :class:`ControllerRuntime`."""
 
-    def __init__(self):
-        super().__init__("nullspace_controller")
+    def __init__(self, **node_kwargs):
+        """``node_kwargs``: rclpy Node's (context, cli_args, ...: stiffness_bringup's
+        node_container passes its own per node)."""
+        super().__init__("nullspace_controller", **node_kwargs)
         try:
             self.params = ParameterBinding(self, SCHEMA, on_applied=self._on_params_applied)
         except ParamError as exc:

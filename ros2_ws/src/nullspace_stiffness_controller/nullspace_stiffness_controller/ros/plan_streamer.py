@@ -73,8 +73,10 @@ def _stamp(msg, ns: int) -> None:
 
 
 class VsaPlanController(Node):
-    def __init__(self):
-        super().__init__("vsa_plan_controller")
+    def __init__(self, **node_kwargs):
+        """``node_kwargs``: rclpy Node's (context, cli_args, ...: stiffness_bringup's
+        node_container passes its own per node)."""
+        super().__init__("vsa_plan_controller", **node_kwargs)
         self.params = ParameterBinding(self, SCHEMA)
         v = self.params.values
         t0 = time.monotonic()

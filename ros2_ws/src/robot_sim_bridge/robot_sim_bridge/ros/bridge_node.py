@@ -75,8 +75,10 @@ def _command_view(raw: bytes, cache: NamesCache):
 class SimBridge(Node):
     """Publishes the simulated arm's state, takes joint commands, a tool wrench and services."""
 
-    def __init__(self):
-        super().__init__("sim_bridge")
+    def __init__(self, **node_kwargs):
+        """``node_kwargs``: rclpy Node's (context, cli_args, ...: stiffness_bringup's
+        node_container passes its own per node)."""
+        super().__init__("sim_bridge", **node_kwargs)
         robot = _start_value(self, "robot", DEFAULT_ROBOT)
         # the schema's joint arrays and K_q default are the robot's
         self.params = ParameterBinding(self, bridge_schema(robot), on_change=self._veto,
@@ -178,7 +180,7 @@ class SimBridge(Node):
             self.state.publish(s)
             self._log_transitions()
         except Exception as exc:  # noqa: BLE001 - e.g. the context shut down under us
-            if rclpy.ok():
+            if rclpy.ok(context=self.context):
                 self.get_logger().error(f"publish failed: {exc}", throttle_duration_sec=1.0)
 
     def _on_nice(self, value: int, error: str) -> None:
@@ -317,6 +319,34 @@ class SimBridge(Node):
         self.get_logger().info(res.message)
         return res
 
+    # --- process life: start the loop, stop it with the final account ----------------------------
+    def start(self) -> None:
+        """Start the 1 kHz loop thread and log the ready line."""
+        v = self.values
+        self.loop.start()
+        self.get_logger().info(
+            f"sim_bridge ready: {len(self.sim.joint_names)} joints, dt {self.sim.dt} s, "
+            f"real_time_factor {v.real_time_factor}, lockstep {v.lockstep}, "
+            f"robot {v.robot}, locked {locked_list(v)}, clock "
+            f"{'%g Hz' % v.clock_rate if v.publish_clock else 'off'}, executor {v.executor}, "
+            f"state messages {'pre-serialized CDR' if self.state.raw else 'ordinary'}, "
+            f"pid {os.getpid()}")
+
+    def shutdown(self) -> None:
+        """Stop the loop thread, log the final account (the runner's accounting parses it) and
+        close the simulation."""
+        self.loop.stop()
+        _, _, st = self.status()
+        self.get_logger().info(
+            f"sim_bridge stopped at t = {self.sim.time:.3f} s: re-anchors "
+            f"{self.loop.pacer.re_anchors}, lock-step time-outs {self.loop.gate.timeouts}, "
+            f"late commands {self.loop.gate.late}, commands received "
+            f"{st['commands_received']} / rejected {st['commands_rejected']}; "
+            f"{self.loop.period_stats()}; published per topic "
+            f"{json.dumps(self.state.published)}")
+        self.sim.close()
+
+
 
 def make_executor(kind: str):
     """The executor of the services/parameters side: 'single' or 'events' (experimental)."""
@@ -331,17 +361,9 @@ def main(args=None) -> None:
     node = None
     try:
         node = SimBridge()
-        v = node.values
-        executor = make_executor(v.executor)
+        executor = make_executor(node.values.executor)
         executor.add_node(node)
-        node.loop.start()
-        node.get_logger().info(
-            f"sim_bridge ready: {len(node.sim.joint_names)} joints, dt {node.sim.dt} s, "
-            f"real_time_factor {v.real_time_factor}, lockstep {v.lockstep}, "
-            f"robot {v.robot}, locked {locked_list(v)}, clock "
-            f"{'%g Hz' % v.clock_rate if v.publish_clock else 'off'}, executor {v.executor}, "
-            f"state messages {'pre-serialized CDR' if node.state.raw else 'ordinary'}, "
-            f"pid {os.getpid()}")
+        node.start()
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
@@ -352,16 +374,7 @@ def main(args=None) -> None:
             raise
     finally:
         if node is not None:
-            node.loop.stop()
-            _, _, st = node.status()
-            node.get_logger().info(
-                f"sim_bridge stopped at t = {node.sim.time:.3f} s: re-anchors "
-                f"{node.loop.pacer.re_anchors}, lock-step time-outs {node.loop.gate.timeouts}, "
-                f"late commands {node.loop.gate.late}, commands received "
-                f"{st['commands_received']} / rejected {st['commands_rejected']}; "
-                f"{node.loop.period_stats()}; published per topic "
-                f"{json.dumps(node.state.published)}")
-            node.sim.close()
+            node.shutdown()
             node.destroy_node()
         if rclpy.ok():
             rclpy.shutdown()

@@ -43,7 +43,24 @@ def parser(prog: str, doc: str) -> argparse.ArgumentParser:
                          f"${CPUS_ENV}) puts the lock-stepped bridge and controller on the "
                          "highest CPU and the other processes on the rest; off; or explicit "
                          "CPU lists such as 1:0")
+    ap.add_argument("--compose", type=_on_off, default=os.environ.get(COMPOSE_ENV, "on"),
+                    metavar="on|off",
+                    help="on (default, or $%s): the bridge and the controller that answers it "
+                         "run as two nodes of one process (stiffness_bringup node_container: "
+                         "their messages skip the transport); off: a process each" % COMPOSE_ENV)
     return ap
+
+
+#: environment variable with the default of --compose
+COMPOSE_ENV = "NSC_COMPOSE"
+
+
+def _on_off(text: str) -> bool:
+    if text.strip().lower() in ("on", "1", "true", "yes"):
+        return True
+    if text.strip().lower() in ("off", "0", "false", "no"):
+        return False
+    raise argparse.ArgumentTypeError(f"expected on or off, got {text!r}")
 
 
 #: environment variable with the default of --cpus (the test suite sets it)
@@ -119,7 +136,7 @@ def start_graph(graph: ProcessGraph, opt: graphs.GraphOptions, client_class=None
         specs[split] = replace(bridge, params={**bridge.params,
                                                START_GATE: int(bridge.params[START_GATE]) + 1})
         split = len(specs)
-    started = _launch(graph, specs[:split], cpus)
+    started = _launch(graph, specs[:split], cpus, opt.compose)
     client = client_class(graph.domain_id)
     _wait_ready(graph, specs[:split])
     if gated:
@@ -135,7 +152,7 @@ def start_graph(graph: ProcessGraph, opt: graphs.GraphOptions, client_class=None
         client.enable(False)
     if gated:
         client.open_start_gate()
-    started += _launch(graph, specs[split:], cpus)
+    started += _launch(graph, specs[split:], cpus, opt.compose)
     _wait_ready(graph, specs[split:])
     for name in started:       # a thread made before the spawn's pin (none expected)
         error = graph.nodes[name].repin()
@@ -154,11 +171,23 @@ BRIDGE = "sim_bridge"
 START_GATE = "lockstep_start_subscribers"
 
 
-def _launch(graph: ProcessGraph, specs, cpus: dict) -> list[str]:
+#: the name of the process that runs the chain's nodes with --compose on
+CHAIN_CONTAINER = "sim_chain"
+
+
+def _launch(graph: ProcessGraph, specs, cpus: dict, compose: bool = False) -> list[str]:
     """Start the node processes of ``specs`` without waiting for them (each on its ``cpus``
-    entry, if any); their names."""
+    entry, if any); their names. With ``compose``, the chain's nodes among them (the bridge
+    and its answering controller, when both are) run in one node container, CHAIN_CONTAINER."""
+    chain = [s for s in specs if s.name in cpu_pinning.CHAIN_NODES] if compose else []
+    if len(chain) == 2:
+        graphs.start_composed(graph, CHAIN_CONTAINER, [replace(s, ready=None) for s in chain],
+                              cpus.get(chain[0].name))
+    elif compose and chain:
+        print(f"composition off: {chain[0].name} starts apart from its chain partner")
     for spec in specs:
-        graphs.start(graph, replace(spec, ready=None), cpus.get(spec.name))
+        if len(chain) != 2 or spec not in chain:
+            graphs.start(graph, replace(spec, ready=None), cpus.get(spec.name))
     return [spec.name for spec in specs]
 
 
@@ -232,6 +261,8 @@ class GraphRun:
     died: str | None = None   # keep_going: the first node that died (name, exit, log tail)
     #: CPUs each process (the nodes and ``experiment_runner``) could run on once the graph was up
     cpu_affinity: dict | None = None
+    #: {process name: the nodes it runs} (a node container, with --compose on, runs two)
+    processes: dict | None = None
 
 
 def run_graph(out_dir: Path, opt: graphs.GraphOptions, protocol: Callable,
@@ -246,6 +277,7 @@ def run_graph(out_dir: Path, opt: graphs.GraphOptions, protocol: Callable,
     node = None
     died = None
     cpus = None
+    processes = None
     # before this process's first participant: Fast DDS reads its profiles once
     env = dds_profile.ensure(out_dir / "logs")
     with ProcessGraph(log_dir=out_dir / "logs", extra_env=env) as graph:
@@ -253,6 +285,7 @@ def run_graph(out_dir: Path, opt: graphs.GraphOptions, protocol: Callable,
             node = start_graph(graph, opt, **start)
             cpus = {name: cpu_pinning.affinity(p.pid) for name, p in graph.nodes.items()}
             cpus[cpu_pinning.RUNNER] = cpu_pinning.affinity(os.getpid())
+            processes = graph.processes()
             if hasattr(node, "watch_processes"):
                 node.watch_processes(graph)
             result = protocol(node, graph)
@@ -267,7 +300,7 @@ def run_graph(out_dir: Path, opt: graphs.GraphOptions, protocol: Callable,
                 node.close()
         codes = stop_graph(graph)
         logs = {name: p.log() for name, p in graph.nodes.items()}
-    return GraphRun(result, codes, logs, time.monotonic() - wall0, died, cpus)
+    return GraphRun(result, codes, logs, time.monotonic() - wall0, died, cpus, processes)
 
 
 def write_summary(out_dir: Path, summary: dict, report: str) -> None:

@@ -45,6 +45,7 @@ def run(args, out_dir: Path) -> dict:
     opt = graphs.GraphOptions(case=graphs.case_key(args.case), objective=args.objective,
                               joint_stiffness_model=calibrated and calibrated.values,
                               speed=args.speed, gui=args.gui, cpus=getattr(args, "cpus", "off"),
+                              compose=getattr(args, "compose", False),
                               nullspace_speed=args.nullspace_speed,
                               sensor_noise=args.sensor_noise, excitation=args.excitation,
                               # P1's offdiag shapes P1's eq (8) K_x (what the paper plots); ours
@@ -102,7 +103,7 @@ def run(args, out_dir: Path) -> dict:
                    identify_average_s=opt.identify_average)
     if injector is not None:
         summary["fault_injected"] = injector.describe()
-    summary.update(run_figures, cpu_affinity=done.cpu_affinity)
+    summary.update(run_figures, cpu_affinity=done.cpu_affinity, processes=done.processes)
     calibration_lines = []
     if calibrated is not None:
         from stiffness_bringup.calibration.experiment_hook import summary_section

@@ -149,6 +149,7 @@ def run(args, out_dir: Path) -> dict:
     opt = graphs.GraphOptions(case=CASE, objective="joint_coupling", stiffness_model="compliance",
                               nullspace_speed=None, gamma=None, speed=args.speed, gui=args.gui,
                               cpus=getattr(args, "cpus", "off"),
+                              compose=getattr(args, "compose", False),
                               excitation="none", identify_settle=settle,
                               identify_average=average, bag=str(out_dir / "bag"))
     done = case_run.run_graph(out_dir, opt, lambda node, graph: (*protocol(node, args), node.now()))
@@ -163,7 +164,7 @@ def run(args, out_dir: Path) -> dict:
                "max_tcp_acceleration": MAX_TCP_ACCELERATION}
     s = p2_summary.build(rec, case, model, case.K_q, ramp, identified, codes, options, offline)
     s.update(robot_time_s=robot_time, wall_time_s=wall, estimates=rec["estimates"],
-             cpu_affinity=done.cpu_affinity)
+             cpu_affinity=done.cpu_affinity, processes=done.processes)
     objective = JointCouplingObjective(model, case.K_xd)
     try:
         figures = p2_figures.write(rec, s, offline, model, objective, out_dir)

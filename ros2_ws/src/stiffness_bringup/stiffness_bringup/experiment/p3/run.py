@@ -80,6 +80,7 @@ def run(args, out_dir: Path) -> dict:
               "approach_time": float(args.approach), "settle_time": float(args.start_settle)}
     opt = graphs.GraphOptions(case="p3", speed=args.speed, gui=args.gui,
                               cpus=getattr(args, "cpus", "off"),
+                              compose=getattr(args, "compose", False),
                               identify_settle=args.settle, identify_average=args.average,
                               bag=str(out_dir / "bag"), extra={"vsa_plan_controller": stream})
     popt = P3Options(force=force, settle=args.settle, average=args.average,
@@ -108,7 +109,8 @@ def run(args, out_dir: Path) -> dict:
                 "robot_time_s": robot_time, "wall_time_s": wall,
                 "speed_achieved": accounting.speed_achieved(robot_time, wall),
                 "bridge": bridge, "exit_codes": codes, "bag": "bag/", "events": rec.events,
-                "cpu_affinity": done.cpu_affinity}
+                "cpu_affinity": done.cpu_affinity,
+                "processes": done.processes}
     summary = sm.build(rec, vcase, knots, settings, eq7)
     try:
         summary["figures"] = fg.plot(summary, rec.tracking, out_dir)

@@ -109,6 +109,7 @@ def run(args, out_dir: Path) -> dict:
     bag_dir = out_dir / "bag"
     opt = graphs.GraphOptions(case="p4", objective="swivel_angle", speed=args.speed, gui=args.gui,
                               cpus=getattr(args, "cpus", "off"),
+                              compose=getattr(args, "compose", False),
                               nullspace_speed=args.nullspace_speed, sensor_noise=0.0,
                               stiffness_model="compliance", excitation="exc1",
                               identify_settle=args.settle, identify_average=args.average,
@@ -125,7 +126,8 @@ def run(args, out_dir: Path) -> dict:
                 "loads_n": [0.0, *popt.loads], "tracker": tracker,
                 "robot_time_s": robot_time, "wall_time_s": wall,
                 "speed_achieved": accounting.speed_achieved(robot_time, wall),
-                "exit_codes": codes, "bag": "bag/", "cpu_affinity": done.cpu_affinity}
+                "exit_codes": codes, "bag": "bag/", "cpu_affinity": done.cpu_affinity,
+                "processes": done.processes}
     summary = sm.build(rec, plan, case, settings)
     figures = []
     try:

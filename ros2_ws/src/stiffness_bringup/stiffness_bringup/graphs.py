@@ -36,6 +36,13 @@ READY = {
     "vsa_plan_controller": r"vsa_plan_controller ready",
 }
 
+#: node name -> its last log line of a stop (printed once it has published its last message):
+#: the runner's stop waves go on at this line instead of the process's exit
+STOPPED = {
+    "sim_bridge": r"sim_bridge stopped at t = ",
+    "stiffness_identifier": r"stiffness_identifier stopped",
+}
+
 #: node name -> (package, executable): what ``ros2 run`` takes
 NODES = {
     "sim_bridge": ("robot_sim_bridge", "sim_bridge"),

@@ -232,8 +232,14 @@ class NodeProcess:
                                      stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
                                      start_new_session=True)
         self.pin_error = cpu_pinning.pin(self.proc.pid, self.cpus) if self.cpus else ""
-        #: signals sent through a MemberProcess (each once per container)
+        #: signals sent so far (send_signal, stop): each is sent once
         self.signalled: set[int] = set()
+
+    def pin(self, cpus: Sequence[int]) -> str:
+        """Run every thread of the process on ``cpus`` from now on (cpu_pinning.pin); '' or
+        the reason it was refused (also kept in ``pin_error``)."""
+        self.cpus = tuple(cpus)
+        return self.repin()
 
     def repin(self) -> str:
         """Pin every thread of the process again (one made before the first ``pin``)."""
@@ -280,17 +286,22 @@ class NodeProcess:
 
     def send_signal(self, sig: int) -> None:
         if self.alive:
+            self.signalled.add(sig)
             os.killpg(self.proc.pid, sig)
 
     def stop(self, timeout: float = 10.0, sig: int = signal.SIGINT) -> int:
-        """Ask the node to stop (SIGINT, like Ctrl-C), escalate to SIGTERM then SIGKILL."""
+        """Ask the node to stop (SIGINT, like Ctrl-C), escalate to SIGTERM then SIGKILL. A
+        signal sent before (send_signal) is not sent again, only waited on: a second SIGINT
+        would land in the interpreter's exit, past rclpy's handler."""
         for s, t in ((sig, timeout), (signal.SIGTERM, 3.0), (signal.SIGKILL, 3.0)):
             if not self.alive:
                 break
-            try:
-                os.killpg(self.proc.pid, s)
-            except ProcessLookupError:
-                break
+            if s not in self.signalled or s == signal.SIGKILL:
+                self.signalled.add(s)
+                try:
+                    os.killpg(self.proc.pid, s)
+                except ProcessLookupError:
+                    break
             try:
                 self.proc.wait(t)
             except subprocess.TimeoutExpired:
@@ -338,10 +349,12 @@ class MemberProcess:
     def repin(self) -> str:
         return self.container.repin()
 
+    def pin(self, cpus: Sequence[int]) -> str:
+        return self.container.pin(cpus)
+
     def send_signal(self, sig: int) -> None:
         """Once per signal for the whole container (its members stop together)."""
         if sig not in self.container.signalled:
-            self.container.signalled.add(sig)
             self.container.send_signal(sig)
 
     def stop(self, timeout: float = 10.0, sig: int = signal.SIGINT) -> int:

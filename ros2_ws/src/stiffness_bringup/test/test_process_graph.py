@@ -47,3 +47,44 @@ def test_stop_interrupts_then_escalates(tmp_path):
     assert rc == -signal.SIGTERM
     assert "up" in proc.log()  # the log stays readable after stop
     assert sys.executable
+
+
+# a process that counts its SIGINTs, prints a stop line at the first, and exits 1.5 s later
+_COUNTING = r'''
+import signal, sys, time
+got = []
+def on(sig, frame):
+    got.append(sig)
+    print(f"SIGINT {len(got)}", flush=True)
+    if len(got) == 1:
+        print("thing stopped", flush=True)
+signal.signal(signal.SIGINT, on)
+print("ready", flush=True)
+while not got:
+    time.sleep(0.01)
+time.sleep(1.5)
+sys.exit(len(got))
+'''
+
+
+def test_a_signal_already_sent_is_not_sent_again_by_stop(tmp_path):
+    with ProcessGraph(log_dir=tmp_path) as graph:
+        proc = graph.start_python("counting", _COUNTING, ready="ready")
+        proc.send_signal(signal.SIGINT)
+        code = proc.stop(timeout=10.0)
+        assert code == 1, proc.log()          # exactly one SIGINT reached it
+        assert proc.log().count("SIGINT") == 1, proc.log()
+
+
+def test_stop_waves_go_on_at_the_stop_line_not_the_exit(tmp_path):
+    import time
+
+    from stiffness_bringup.experiment.case_run import _wait_stopped
+    with ProcessGraph(log_dir=tmp_path) as graph:
+        proc = graph.start_python("counting", _COUNTING, ready="ready")
+        proc.send_signal(signal.SIGINT)
+        t0 = time.monotonic()
+        _wait_stopped(proc, r"thing stopped", time.monotonic() + 10.0)
+        assert proc.alive and time.monotonic() - t0 < 1.4, proc.log()
+        _wait_stopped(proc, None, time.monotonic() + 10.0)      # no stop line: its exit
+        assert not proc.alive and proc.proc.returncode == 1, proc.log()

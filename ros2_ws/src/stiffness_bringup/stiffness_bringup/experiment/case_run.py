@@ -18,6 +18,7 @@ import argparse
 import datetime
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -127,7 +128,9 @@ def start_graph(graph: ProcessGraph, opt: graphs.GraphOptions, client_class=None
     print(f"graph on ROS_DOMAIN_ID={graph.domain_id} (loopback only); logs in {graph.log_dir}")
     specs = graphs.nodes(client_class.GRAPH, opt)
     names = [spec.name for spec in specs]
-    cpus = pin_runner(opt.cpus, names)
+    # the plan only: every process starts on any CPU (their start-up, mostly imports, uses
+    # both), each is pinned once the graph is discovered, before the robot moves (_pin_all)
+    cpus = pin_runner(opt.cpus, names, pin=False)
     switch_off = switch_off and client_class.CONTROLLER in names
     split = names.index(BRIDGE) if BRIDGE in names else len(specs)
     gated = switch_off and split < len(specs) and START_GATE in specs[split].params
@@ -136,7 +139,7 @@ def start_graph(graph: ProcessGraph, opt: graphs.GraphOptions, client_class=None
         specs[split] = replace(bridge, params={**bridge.params,
                                                START_GATE: int(bridge.params[START_GATE]) + 1})
         split = len(specs)
-    started = _launch(graph, specs[:split], cpus, opt.compose)
+    started = _launch(graph, specs[:split], {}, opt.compose)
     client = client_class(graph.domain_id)
     _wait_ready(graph, specs[:split])
     if gated:
@@ -151,13 +154,12 @@ def start_graph(graph: ProcessGraph, opt: graphs.GraphOptions, client_class=None
         client.wait_for_nodes(started)
         client.enable(False)
     if gated:
+        _pin_all(graph, started, cpus)
         client.open_start_gate()
-    started += _launch(graph, specs[split:], cpus, opt.compose)
+    started += _launch(graph, specs[split:], {}, opt.compose)
     _wait_ready(graph, specs[split:])
-    for name in started:       # a thread made before the spawn's pin (none expected)
-        error = graph.nodes[name].repin()
-        if error:
-            print(f"cpu pinning of {name} refused ({error}): it runs on any CPU")
+    if not gated:
+        _pin_all(graph, started, cpus)
     client.wait_for_nodes(started)
     if gated:
         client.close_start_gate()
@@ -191,15 +193,29 @@ def _launch(graph: ProcessGraph, specs, cpus: dict, compose: bool = False) -> li
     return [spec.name for spec in specs]
 
 
-def pin_runner(mode: str, names) -> dict:
-    """The cpu_pinning plan of ``mode`` for the graph's nodes ``names`` (printed); this process
-    (the runner) is pinned to its entry at once. {} when off (or refused: printed why)."""
+def _pin_all(graph: ProcessGraph, started, cpus: dict) -> None:
+    """Pin every started process and this one (the runner) to its entry of ``cpus``."""
+    for name in started:
+        if name in cpus:
+            error = graph.nodes[name].pin(cpus[name])
+            if error:
+                print(f"cpu pinning of {name} refused ({error}): it runs on any CPU")
+    if cpus:
+        error = cpu_pinning.pin(os.getpid(), cpus[cpu_pinning.RUNNER])
+        if error:
+            print(f"cpu pinning of the runner refused ({error})")
+
+
+def pin_runner(mode: str, names, pin: bool = True) -> dict:
+    """The cpu_pinning plan of ``mode`` for the graph's nodes ``names`` (printed); with ``pin``
+    this process (the runner) is pinned to its entry at once. {} when off (or refused: printed
+    why)."""
     try:
         cpus = cpu_pinning.plan(mode, names, os.sched_getaffinity(0))
     except ValueError as exc:
         print(f"cpu pinning off: {exc}")
         return {}
-    if cpus:
+    if cpus and pin:
         error = cpu_pinning.pin(os.getpid(), cpus[cpu_pinning.RUNNER])
         if error:
             print(f"cpu pinning off: the runner's pin was refused ({error})")
@@ -224,6 +240,11 @@ def stop_graph(graph: ProcessGraph, first: str = BRIDGE, last: str = "bag_record
     everything it records has stopped). ProcessGraph.stop escalates for a node that did not
     exit.
 
+    A wave goes on once each node of the one before has exited or printed its stop line
+    (graphs.STOPPED: after its last publication; the SIGINT has shut its context down, so it
+    can publish nothing more), not at its exit: an interpreter's exit takes another ~0.2 s
+    here (module teardown, the DDS participant), measured with the container of the chain.
+
     Not everything at once: measured so, the identifier once died of SIGSEGV (exit -11) in its
     shutdown with input still arriving. Not the old one-by-one order either (the waves save
     one node's exit time). A lock-stepped bridge stopped before its controller used to
@@ -236,12 +257,22 @@ def stop_graph(graph: ProcessGraph, first: str = BRIDGE, last: str = "bag_record
         procs = [graph.nodes[n] for n in wave]
         for p in procs:
             p.send_signal(signal.SIGINT)
-        for p in procs:
-            try:
-                p.proc.wait(max(0.0, deadline - time.monotonic()))
-            except subprocess.TimeoutExpired:
-                pass
+        for name, p in zip(wave, procs):
+            _wait_stopped(p, graphs.STOPPED.get(name), deadline)
     return graph.stop(timeout=timeout)
+
+
+def _wait_stopped(proc, pattern: str | None, deadline: float, poll: float = 0.01) -> None:
+    """Until ``proc`` has exited or (``pattern``, a regex) printed its stop line, or the
+    monotonic ``deadline``."""
+    rx = re.compile(pattern) if pattern else None
+    while proc.alive and time.monotonic() < deadline:
+        if rx is not None and rx.search(proc.log()):
+            return
+        try:
+            proc.proc.wait(poll)
+        except subprocess.TimeoutExpired:
+            pass
 
 
 def check_alive(graph: ProcessGraph) -> None:
@@ -263,6 +294,9 @@ class GraphRun:
     cpu_affinity: dict | None = None
     #: {process name: the nodes it runs} (a node container, with --compose on, runs two)
     processes: dict | None = None
+    #: s of wall time: {"startup_s": to the graph discovered, "protocol_s", "shutdown_s": the
+    #: stop of every node}; their sum is wall_s
+    wall_phases: dict | None = None
 
 
 def run_graph(out_dir: Path, opt: graphs.GraphOptions, protocol: Callable,
@@ -278,11 +312,13 @@ def run_graph(out_dir: Path, opt: graphs.GraphOptions, protocol: Callable,
     died = None
     cpus = None
     processes = None
+    wall1 = wall2 = None
     # before this process's first participant: Fast DDS reads its profiles once
     env = dds_profile.ensure(out_dir / "logs")
     with ProcessGraph(log_dir=out_dir / "logs", extra_env=env) as graph:
         try:
             node = start_graph(graph, opt, **start)
+            wall1 = time.monotonic()
             cpus = {name: cpu_pinning.affinity(p.pid) for name, p in graph.nodes.items()}
             cpus[cpu_pinning.RUNNER] = cpu_pinning.affinity(os.getpid())
             processes = graph.processes()
@@ -298,9 +334,15 @@ def run_graph(out_dir: Path, opt: graphs.GraphOptions, protocol: Callable,
         finally:
             if node is not None:
                 node.close()
+        wall2 = time.monotonic()
         codes = stop_graph(graph)
         logs = {name: p.log() for name, p in graph.nodes.items()}
-    return GraphRun(result, codes, logs, time.monotonic() - wall0, died, cpus, processes)
+    wall3 = time.monotonic()
+    phases = None
+    if wall1 is not None:
+        phases = {"startup_s": round(wall1 - wall0, 3), "protocol_s": round(wall2 - wall1, 3),
+                  "shutdown_s": round(wall3 - wall2, 3)}
+    return GraphRun(result, codes, logs, wall3 - wall0, died, cpus, processes, phases)
 
 
 def write_summary(out_dir: Path, summary: dict, report: str) -> None:

@@ -103,7 +103,8 @@ def run(args, out_dir: Path) -> dict:
                    identify_average_s=opt.identify_average)
     if injector is not None:
         summary["fault_injected"] = injector.describe()
-    summary.update(run_figures, cpu_affinity=done.cpu_affinity, processes=done.processes)
+    summary.update(run_figures, cpu_affinity=done.cpu_affinity, processes=done.processes,
+                   wall_phases=done.wall_phases)
     calibration_lines = []
     if calibrated is not None:
         from stiffness_bringup.calibration.experiment_hook import summary_section

@@ -164,7 +164,8 @@ def run(args, out_dir: Path) -> dict:
                "max_tcp_acceleration": MAX_TCP_ACCELERATION}
     s = p2_summary.build(rec, case, model, case.K_q, ramp, identified, codes, options, offline)
     s.update(robot_time_s=robot_time, wall_time_s=wall, estimates=rec["estimates"],
-             cpu_affinity=done.cpu_affinity, processes=done.processes)
+             cpu_affinity=done.cpu_affinity, processes=done.processes,
+             wall_phases=done.wall_phases)
     objective = JointCouplingObjective(model, case.K_xd)
     try:
         figures = p2_figures.write(rec, s, offline, model, objective, out_dir)

@@ -110,7 +110,7 @@ def run(args, out_dir: Path) -> dict:
                 "speed_achieved": accounting.speed_achieved(robot_time, wall),
                 "bridge": bridge, "exit_codes": codes, "bag": "bag/", "events": rec.events,
                 "cpu_affinity": done.cpu_affinity,
-                "processes": done.processes}
+                "processes": done.processes, "wall_phases": done.wall_phases}
     summary = sm.build(rec, vcase, knots, settings, eq7)
     try:
         summary["figures"] = fg.plot(summary, rec.tracking, out_dir)

@@ -127,7 +127,7 @@ def run(args, out_dir: Path) -> dict:
                 "robot_time_s": robot_time, "wall_time_s": wall,
                 "speed_achieved": accounting.speed_achieved(robot_time, wall),
                 "exit_codes": codes, "bag": "bag/", "cpu_affinity": done.cpu_affinity,
-                "processes": done.processes}
+                "processes": done.processes, "wall_phases": done.wall_phases}
     summary = sm.build(rec, plan, case, settings)
     figures = []
     try:

@@ -18,9 +18,10 @@ bag_reader.reindex), so a kill loses at most ``flush_period`` s.
 Messages are counted per topic (taken by the loop, written to the bag); the counts are logged at
 stop (``recorded per topic: {...}``) and stored in the bag (metadata.yaml's per-topic
 message_count and the MCAP metadata record ``recorder_counts``), for a runner to compare with
-what was published. SIGINT/SIGTERM finalise the file (exit 0). A write error (disk full, file
-size limit) is logged with its reason and the recorder exits with code 1 at once, finalising what
-it can; the rest of the graph is not affected. Parameters of every node and the run information
+what was published. SIGINT/SIGTERM finalise the file (exit 0), once the inputs have fallen
+quiet (``bags.stop_quiet``: a message still in the transport at the stop is recorded too). A
+write error (disk full, file size limit) is logged with its reason and the recorder exits with
+code 1 at once, finalising what it can; the rest of the graph is not affected. Parameters of every node and the run information
 go into MCAP metadata records (``parameters:<node>``, ``run_info``).
 """
 from __future__ import annotations
@@ -31,6 +32,7 @@ import queue
 import signal
 import sys
 import threading
+import time
 
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
@@ -45,6 +47,7 @@ from stiffness_params.ros import ParameterBinding
 from ..bags import bag_format, recording
 from ..bags.bag_format import BagFormatError, QosSpec
 from ..bags.bag_writer import BagWriter, now_ns
+from ..bags.stop_quiet import quiet_after
 from ..bags.messages import message_class
 from ..bags.params import RECORDER_SCHEMA
 from .drain_loop import DrainLoop
@@ -191,9 +194,20 @@ class BagRecorder(Node):
         self.get_logger().info(f"recording {topic} [{type_name}] "
                                f"({'best effort' if spec.reliability == 2 else 'reliable'})")
 
+    def wait_quiet(self) -> bool:
+        """Go on taking until no message has arrived for QUIET_S (at most QUIET_MAX_S): a
+        message already sent when the stop came, still in the transport (the shared-memory
+        port of a busy machine) rather than in the reader's queue, is recorded too (seen once
+        in the suite: the controller's last 2 commands of a run missing from the bag)."""
+        return quiet_after(lambda: sum(self.loop.counts().values()), time.monotonic,
+                           time.sleep)
+
     def finish(self) -> int:
-        """Stop the loop (taking what is queued), drain the writer, finalise the bag; return the
-        messages written. Logs the per-topic counts and stores them as ``recorder_counts``."""
+        """Wait for the inputs to fall quiet (``wait_quiet``), stop the loop (taking what is
+        queued), drain the writer, finalise the bag; return the messages written. Logs the
+        per-topic counts and stores them as ``recorder_counts``."""
+        if not self.worker.failed.is_set():       # a write error stops at once
+            self.wait_quiet()
         self.loop.stop()
         for sub in self.subs.values():
             self.destroy_subscription(sub)

@@ -6,6 +6,10 @@ Two processes ping-pong a 7-joint JointState (RELIABLE) N times:
             rclpy node does);
   waitset:  the design of our 1 kHz paths (issue 12): a subscription the executor never runs, a raw
             rcl WaitSet, take_message until empty, no executor at all.
+  in-process: the same waitset design, but ping and pong are two nodes (two threads) of ONE
+            process, as the bridge and its controller are in stiffness_bringup's node_container
+            (--compose on): Fast DDS delivers in the writer's thread, no transport. CPU per
+            message = the process's CPU / (2 x trips).
 Prints round trips/s and the CPU per message of each side (from /proc/<pid>/stat, utime+stime) and
 the ratio waitset/executor measured in the same run. Run in the project env:
     source scripts/env.sh && python scripts/bench_io_floor.py [--trips 5000]
@@ -83,6 +87,66 @@ else:
         pub.publish(msg); wait_one(0.5)
     print(f"elapsed {time.perf_counter() - t0:.6f}", flush=True)
 '''
+
+
+IN_PROCESS = r'''
+import sys, threading, time
+import rclpy
+from rclpy.node import Node
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rclpy.callback_groups import CallbackGroup
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+from rclpy.serialization import serialize_message
+from sensor_msgs.msg import JointState
+n = int(sys.argv[1])
+class Never(CallbackGroup):
+    def can_execute(self, e): return False
+    def beginning_execution(self, e): return False
+    def ending_execution(self, e): pass
+rclpy.init()
+qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+def make(role):
+    node = Node(role)
+    mine, theirs = ("ping", "pong") if role == "ping" else ("pong", "ping")
+    pub = node.create_publisher(JointState, mine, qos)
+    sub = node.create_subscription(JointState, theirs, lambda m: None, qos, callback_group=Never())
+    return pub, sub, _rclpy.WaitSet(1, 0, 0, 0, 0, 0, node.context.handle)
+ping, pong = make("ping"), make("pong")
+raw = serialize_message(JointState(name=[f"j{i}" for i in range(7)], position=[0.1] * 7))
+def wait_take(sub, ws):
+    with sub.handle:
+        while sub.handle.take_message(JointState, True) is None:
+            ws.clear_entities(); ws.add_subscription(sub.handle); ws.wait(500_000_000)
+while ping[0].get_subscription_count() == 0 or pong[0].get_subscription_count() == 0:
+    time.sleep(0.02)
+time.sleep(0.5)
+def answer():
+    pub, sub, ws = pong
+    for _ in range(n):
+        wait_take(sub, ws)
+        with pub.handle:
+            pub.handle.publish_raw(raw)
+t = threading.Thread(target=answer); t.start()
+c0, t0 = time.process_time(), time.perf_counter()
+pub, sub, ws = ping
+for _ in range(n):
+    with pub.handle:
+        pub.handle.publish_raw(raw)
+    wait_take(sub, ws)
+elapsed, cpu = time.perf_counter() - t0, time.process_time() - c0
+t.join()
+print(f"elapsed {elapsed:.6f} cpu {cpu:.6f}", flush=True)
+'''
+
+
+def run_in_process(trips: int, domain: int) -> dict:
+    env = dict(os.environ, ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST", ROS_DOMAIN_ID=str(domain))
+    out = subprocess.run([sys.executable, "-c", IN_PROCESS, str(trips)], env=env,
+                         capture_output=True, text=True, timeout=120).stdout.split()
+    elapsed, cpu = float(out[1]), float(out[3])
+    per = cpu / (2 * trips) * 1e6
+    return {"mode": "in-process", "round_trips_per_s": trips / elapsed,
+            "ping_cpu_us_per_msg": per, "pong_cpu_us_per_msg": per}
 
 
 def cpu_s(pid: int) -> float:
@@ -256,12 +320,16 @@ def main() -> int:
         return 0
     print(f"load average {os.getloadavg()[0]:.2f} (2 cores shared: compare the ratio)")
     res = [run(m, a.trips, a.domain) for m in ("executor", "waitset")]
+    res.append(run_in_process(a.trips, a.domain))
     for r in res:
-        print(f"{r['mode']:9s} {r['round_trips_per_s']:7.0f} round trips/s   CPU per message: "
-              f"ping {r['ping_cpu_us_per_msg']:5.0f} us, pong {r['pong_cpu_us_per_msg']:5.0f} us")
-    e, w = res
+        print(f"{r['mode']:10s} {r['round_trips_per_s']:7.0f} round trips/s   CPU per message: "
+              f"ping {r['ping_cpu_us_per_msg']:5.0f} us, pong {r['pong_cpu_us_per_msg']:5.0f} us"
+              + ("  (the process's mean over both)" if r["mode"] == "in-process" else ""))
+    e, w, i = res
     print(f"waitset / executor: rate x{w['round_trips_per_s'] / e['round_trips_per_s']:.2f}, "
           f"pong CPU per message x{w['pong_cpu_us_per_msg'] / e['pong_cpu_us_per_msg']:.2f}")
+    print(f"in-process / waitset: rate x{i['round_trips_per_s'] / w['round_trips_per_s']:.2f}, "
+          f"CPU per message x{i['pong_cpu_us_per_msg'] / w['pong_cpu_us_per_msg']:.2f}")
     return 0
 
 

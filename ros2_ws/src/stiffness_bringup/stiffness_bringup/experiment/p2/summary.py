@@ -73,6 +73,28 @@ def offline_ramp_reading(model, K_xd, q_start, x0: float, x_d: float, step: floa
             "u": us, "x": xs, "q": np.array(qs)}
 
 
+def x_d_arrival(t, x_d, x_end: float, speed: float, after: float,
+                tol: float = 1e-9) -> float | None:
+    """Robot time [s] at which the controller's x_d in effect (its states: times ``t`` [s],
+    ``x_d`` [m], 100 Hz) reaches ``x_end`` for good, after ``after``: between the last state
+    short of it and the first at it, where a ramp of ``speed`` [m/s] from the former reaches
+    x_end (at most the latter's time); None without such a state."""
+    if x_d.size == 0 or x_d.size != np.size(t):
+        return None
+    t = np.asarray(t, dtype=float)
+    at = (np.abs(x_d - x_end) <= tol) & (t >= after)
+    if not at.any():
+        return None
+    short = np.flatnonzero(~at)
+    first = int(short[-1]) + 1 if short.size else int(np.flatnonzero(at)[0])
+    if first >= t.size:
+        return None
+    if first == 0 or speed <= 0:
+        return float(t[first])
+    prev = first - 1
+    return float(min(t[first], t[prev] + abs(x_end - x_d[prev]) / speed))
+
+
 def build(rec: dict, case, model, K_q, ramp, identified: dict, exit_codes: dict,
           options: dict, offline: dict) -> dict:
     """summary.json's content from the run's record (see p2.run)."""
@@ -121,10 +143,16 @@ def build(rec: dict, case, model, K_q, ramp, identified: dict, exit_codes: dict,
                                     else abs(ident - model_kx) / model_kx)}
     k_xd = float(np.asarray(case.K_xd)[0, 0])
     ours_k_opt = None if x_at_opt is None else (x_at_opt - x0) / step
-    # when the controller's x_d (its own profile of the points as sent) arrives at x_d
+    # when the controller's x_d arrives at x_d: from its own state (controller_state.tcp_target,
+    # its x_d in effect), so that a point the loaded runner delivered late does not count as
+    # the controller's lag; beside it the profile of the points as sent (no delivery delay)
     grid = np.arange(st[0], t[-1], 1e-3)
     arrived = np.flatnonzero(np.abs(expected_target(sent, grid, v_max, a_max) - ramp.x_end) <= 1e-12)
-    t_arrive = float(grid[arrived[0]]) if arrived.size else t_last
+    t_arrive_sent = float(grid[arrived[0]]) if arrived.size else t_last
+    t_arrive = x_d_arrival(t, np.asarray(rec.get("x_d", []), dtype=float), ramp.x_end,
+                           ramp.speed, after=st[0])
+    if t_arrive is None:
+        t_arrive = t_arrive_sent
     ours_k_pos = None if t_pos is None else span_steps + (t_pos - t_arrive) / per_step
     s = {
         "case": "p2", "robot": case.robot, "setup": case.setup, "units": "m, rad, s (robot time), "
@@ -146,6 +174,7 @@ def build(rec: dict, case, model, K_q, ramp, identified: dict, exit_codes: dict,
         "publication": {"points": len(sent), "largest_gap_s": float(np.diff(st).max()),
                         "t_last_point_s": t_last - t0,
                         "t_x_d_arrived_s": t_arrive - t0,
+                        "t_x_d_arrived_by_sent_points_s": t_arrive_sent - t0,
                         "ramp_end_nominal_s": ramp.duration},
         "u_initial": u0, "u_final": float(u[-1]),
         "u_max_after_optimum": None if t_opt is None else float(u[t >= t_opt].max()),

@@ -228,6 +228,8 @@ class NodeProcess:
         log_dir.mkdir(parents=True, exist_ok=True)
         self.log_path = log_dir / f"{name}.log"
         self._log = open(self.log_path, "wb")  # noqa: SIM115 - closed in stop()
+        #: monotonic wall time [s] of the spawn (nothing of the process ran before it)
+        self.started_at = time.monotonic()
         self.proc = subprocess.Popen(self.cmd, env=dict(env), stdout=self._log,
                                      stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
                                      start_new_session=True)
@@ -325,6 +327,7 @@ class MemberProcess:
     cpus = property(lambda self: self.container.cpus)
     pin_error = property(lambda self: self.container.pin_error)
     log_path = property(lambda self: self.container.log_path)
+    started_at = property(lambda self: self.container.started_at)
 
     def usage(self) -> Usage | None:
         base = self.container.usage()

@@ -2,7 +2,13 @@
 
 What the suite asserts is what load cannot fake or break: one joint_states per 1 ms physics step,
 stamped with its sim time on the 1 ms grid, strictly increasing, and the bridge never running
-faster than real time (published rate <= 1100 Hz over a 1.5 s window: load can only slow it).
+faster than real time: the newest sim time received is at most the wall time since the bridge
+process was spawned plus the pacer's catch-up allowance (max_lag, 0.1 s: a loop behind by less
+catches up at full speed). It was a rate over the window from the stamps received in it (<= 1100
+Hz), which a loaded test process fooled: a backlog taken inside the window counts steps published
+before it (1190 Hz once in CI). The bound is looser than that rate was (the spawn-to-first-step
+time, ~0.7 s here, counts as robot time the bridge may have had): with real_time_factor 2 it
+fails (4.53 s of sim time against 3.04 s allowed), at 1.3x it would pass.
 How close to 1 kHz of WALL time it gets on a given machine is a speed figure, printed here and
 measured by scripts/bench_bridge.py (rate and period percentiles), never asserted in the suite
 (it was a >= 900 Hz bound, which failed under foreign load).
@@ -31,6 +37,10 @@ def _window(probe, seconds: float):
     return ns, published
 
 
+#: s, the bridge pacer's catch-up allowance (robot_sim_bridge.sim.pacing.Pacer max_lag)
+MAX_LAG = 0.1
+
+
 @pytest.mark.ros
 def test_joint_states_is_a_1khz_stream_paced_to_real_time(bridge):
     graph, proc, probe = bridge(params={"real_time_factor": 1.0})
@@ -41,4 +51,7 @@ def test_joint_states_is_a_1khz_stream_paced_to_real_time(bridge):
     assert np.all(ns % 10**6 == 0)                       # on the 1 ms step grid of sim time
     # a reliable reader sees every step: no gap in the stamps of what was received
     assert np.all(np.diff(ns) == 10**6), np.unique(np.diff(ns))[:10]
-    assert published <= 1100.0                           # real time, never faster
+    # real time, never faster: step k is due at anchor + k dt, the anchor is after the spawn and
+    # only moves later (re-anchoring when behind), so sim time <= wall since spawn + max_lag
+    since_spawn = time.monotonic() - proc.started_at
+    assert ns[-1] * 1e-9 <= since_spawn + MAX_LAG + 1e-3, (ns[-1] * 1e-9, since_spawn)

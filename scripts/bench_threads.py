@@ -66,6 +66,8 @@ def thread_label(pid: int, tid: int, comm: str) -> str:
     m = re.match(r"(dds\.[a-z]+)\.", comm)
     if m:
         return m.group(1)
+    if re.match(r"n\d+:", comm):      # a node of a node container (composition.thread_name)
+        return f"{comm} {tid}"
     return f"python thread {tid}"
 
 
@@ -113,12 +115,17 @@ def main() -> int:
     window = time.monotonic() - t0
     print(f"CPU % of one core per thread, {window:.1f} s window after {args.warmup:g} s "
           f"(load average {os.getloadavg()[0]:.2f})")
+    shown = set()
     for n in (n for n in NODES if n in nodes):
+        if nodes[n] in shown:      # a node container: shown once, under its first node
+            continue
+        shown.add(nodes[n])
+        label = " + ".join(m for m in NODES if nodes.get(m) == nodes[n])
         delta = {k: v - before[n].get(k, 0) for k, v in after[n].items()}
         total = 100.0 * sum(delta.values()) / TICK / window
         parts = ", ".join(f"{k} {100.0 * v / TICK / window:.1f}" for k, v in
                           sorted(delta.items(), key=lambda kv: -kv[1]) if v > 0)
-        print(f"  {n:22s} {total:5.1f}: {parts}")
+        print(f"  {label:22s} {total:5.1f}: {parts}")
     rc = job.wait()
     summaries = sorted(out.glob("*/summary.json"))
     if summaries:

@@ -68,6 +68,9 @@ def test_bridge_sigkill_stale_no_commands_then_new_bridge_without_jump(probe_cla
                                              "/diagnostics", "joint_states"], timeout=30)
             probe.wait_for(lambda: (lambda s: s and s.status == S.STATUS_OK)(
                 probe.latest("controller_state")), 30, "controller running")
+            # the probe's reader matched by the controller's writer (seen by the probe is not yet
+            # matched on the writer's side: under load in CI, no command 0.5 s after STATUS_OK)
+            probe.wait_for(lambda: probe.latest("joint_commands"), 30, "joint_commands")
             time.sleep(0.5)                                # self-motion: q_cmd leaves the start
             q_old = np.array(probe.latest("joint_commands").position)
             t_kill = time.time()

@@ -2,10 +2,10 @@
 command line, the registry of composable nodes and the naming of each node's threads. Pure: no
 rclpy (``node_container`` is the process that uses it).
 
-Why. A message between two processes costs each side ~160 us of CPU here (raw WaitSet ping-pong,
-``scripts/bench_io_floor.py``); between two nodes of one process Fast DDS delivers it in the
-writer's thread without a transport, measured here at ~30-60 us per message
-(``scripts/bench_io_floor.py --in-process``). The lock-stepped chain (the bridge and the
+Why. A message between two processes costs each side ~230 us of CPU here (raw WaitSet ping-pong);
+between two nodes of one process Fast DDS delivers it in the writer's thread without a
+transport: ~50 us per message, 4.6x the round trips per second (``scripts/bench_io_floor.py``
+prints both in one run). The lock-stepped chain (the bridge and the
 controller that answers each of its joint_states) exchanges two such messages per 1 ms step.
 The chain is serial, so its two nodes lose nothing by sharing one interpreter (GIL).
 

@@ -13,7 +13,8 @@ from sensor_msgs.msg import JointState
 
 from stiffness_bringup import composition, graphs
 from stiffness_bringup.experiment.case_run import stop_graph
-from stiffness_bringup.process_graph import MemberProcess, ProcessGraph, cpu_fractions, executable
+from stiffness_bringup.process_graph import (MemberProcess, ProcessGraph, cpu_fractions,
+                                              executable, reserve_domain_id, ros_env)
 from stiffness_bringup.testing import GraphClient
 
 pytestmark = pytest.mark.ros
@@ -66,11 +67,14 @@ def test_composed_chain_runs_lock_stepped_and_stops_cleanly():
 
 def test_a_refused_command_line_exits_2_with_the_reason():
     cmd = executable("stiffness_bringup", "node_container")
+    domain, lock = reserve_domain_id()      # refused before any participant; loopback anyway
+    env = ros_env(domain)
     for argv, reason in ((["--node", "robot_sim_bridge/nope"], "is not a composable node"),
                          ([], "no node to run")):
-        proc = subprocess.run(cmd + argv, capture_output=True, text=True, timeout=60)
+        proc = subprocess.run(cmd + argv, capture_output=True, text=True, timeout=60, env=env)
         assert proc.returncode == 2, (proc.stdout, proc.stderr)
         assert reason in proc.stderr, proc.stderr
+    lock.close()
 
 
 def test_a_node_refusing_its_parameters_ends_the_container_with_2():

@@ -321,17 +321,16 @@ def nodes(graph: str = "experiment", opt: GraphOptions | None = None, **options)
     return out
 
 
-def start(process_graph, spec: NodeSpec, cpus=None):
-    """Start one NodeSpec in a process_graph.ProcessGraph (on ``cpus`` only, if given: see
-    cpu_pinning); returns its NodeProcess."""
+def start(process_graph, spec: NodeSpec):
+    """Start one NodeSpec in a process_graph.ProcessGraph; returns its NodeProcess."""
     paths = _checked_params_files(spec)
     return process_graph.start_node(spec.package, spec.executable, name=spec.name,
                                     params=dict(spec.params),
                                     params_file=paths[0] if paths else None,
-                                    ready=spec.ready, timeout=spec.timeout, cpus=cpus)
+                                    ready=spec.ready, timeout=spec.timeout)
 
 
-def start_composed(process_graph, name: str, specs, cpus=None) -> list:
+def start_composed(process_graph, name: str, specs) -> list:
     """Start several NodeSpecs as nodes of one node container ``name`` (composition) in a
     process_graph.ProcessGraph; returns their MemberProcess views."""
     members = []
@@ -340,8 +339,7 @@ def start_composed(process_graph, name: str, specs, cpus=None) -> list:
         members.append({"package": spec.package, "exe": spec.executable, "name": spec.name,
                         "params": dict(spec.params), "params_file": paths[0] if paths else None,
                         "ready": spec.ready})
-    return process_graph.start_container(name, members, timeout=max(s.timeout for s in specs),
-                                         cpus=cpus)
+    return process_graph.start_container(name, members, timeout=max(s.timeout for s in specs))
 
 
 def _checked_params_files(spec: NodeSpec) -> list[Path]:

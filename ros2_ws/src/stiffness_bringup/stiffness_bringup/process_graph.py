@@ -269,9 +269,9 @@ class NodeProcess:
     def log_tail(self, lines: int = 40) -> str:
         return "\n".join(self.log().splitlines()[-lines:])
 
-    def wait_for(self, pattern: str, timeout: float = 30.0) -> re.Match:
-        """Block until ``pattern`` (a regex) appears in the log; raise NodeStartError if the
-        process exits first or the time runs out."""
+    def wait_for(self, pattern: str, timeout: float = 30.0, poll: float = 0.05) -> re.Match:
+        """Block until ``pattern`` (a regex) appears in the log (read every ``poll`` s); raise
+        NodeStartError if the process exits first or the time runs out."""
         rx = re.compile(pattern)
         deadline = time.monotonic() + timeout
         while True:
@@ -284,7 +284,7 @@ class NodeProcess:
             if time.monotonic() > deadline:
                 raise NodeStartError(f"{self.name}: no {pattern!r} within {timeout:.0f} s; "
                                      f"log:\n{self.log_tail()}")
-            time.sleep(0.05)
+            time.sleep(poll)
 
     def send_signal(self, sig: int) -> None:
         if self.alive:
@@ -330,15 +330,17 @@ class MemberProcess:
     started_at = property(lambda self: self.container.started_at)
 
     def usage(self) -> Usage | None:
-        base = self.container.usage()
-        per = thread_usage(self.container.pid, self.members) if base is not None else None
-        return None if per is None else Usage(per[self.index], base.rss_bytes, base.wall_s)
+        return self._threads(self.index)
 
     def shared_usage(self) -> Usage | None:
         """The container's own threads (its executor in the main thread, Fast DDS's)."""
+        return self._threads(-1)
+
+    def _threads(self, index: int) -> Usage | None:
+        """Usage of entry ``index`` of thread_usage (the container's RSS and read time)."""
         base = self.container.usage()
         per = thread_usage(self.container.pid, self.members) if base is not None else None
-        return None if per is None else Usage(per[-1], base.rss_bytes, base.wall_s)
+        return None if per is None else Usage(per[index], base.rss_bytes, base.wall_s)
 
     def log(self) -> str:
         return self.container.log()
@@ -346,8 +348,8 @@ class MemberProcess:
     def log_tail(self, lines: int = 40) -> str:
         return self.container.log_tail(lines)
 
-    def wait_for(self, pattern: str, timeout: float = 30.0) -> re.Match:
-        return self.container.wait_for(pattern, timeout)
+    def wait_for(self, pattern: str, timeout: float = 30.0, poll: float = 0.05) -> re.Match:
+        return self.container.wait_for(pattern, timeout, poll)
 
     def repin(self) -> str:
         return self.container.repin()
@@ -384,19 +386,30 @@ class ProcessGraph:
         The process gets the next participant ID of this graph (dds_profile.participant_id)
         and, with ``cpus``, runs on those CPUs only (cpu_pinning; a node of the lock-stepped
         chain without ``cpus`` gets $NSC_CHAIN_CPUS if set: cpu_pinning.chain_cpus)."""
-        if cpus is None:
-            cpus, why = cpu_pinning.chain_cpus(name, os.environ)
-            if why:
-                print(f"process_graph: {why}", file=sys.stderr)
-        env = dict(self.env)
-        env.update(dds_profile.process_env(self.env, self.log_dir,
-                                           dds_profile.participant_id(self._started)))
-        self._started += 1
-        proc = NodeProcess(name, cmd, env, self.log_dir, cpus)
+        proc = self._spawn(name, cmd, cpus, (name,))
         self.nodes[name] = proc
         if ready:
             proc.wait_for(ready, timeout)
         return proc
+
+    def _spawn(self, name: str, cmd: Sequence[str], cpus: Sequence[int] | None,
+               nodes: Sequence[str]) -> NodeProcess:
+        """A NodeProcess of ``cmd`` with the graph's environment and its next participant ID;
+        without ``cpus``, $NSC_CHAIN_CPUS when every one of the process's ``nodes`` is of the
+        lock-stepped chain (cpu_pinning.chain_cpus)."""
+        if cpus is None:
+            chain = [cpu_pinning.chain_cpus(n, os.environ) for n in nodes]
+            for _, why in chain:
+                if why:
+                    print(f"process_graph: {why}", file=sys.stderr)
+                    break
+            if all(c for c, _ in chain) and len({c for c, _ in chain}) == 1:
+                cpus = chain[0][0]
+        env = dict(self.env)
+        env.update(dds_profile.process_env(self.env, self.log_dir,
+                                           dds_profile.participant_id(self._started)))
+        self._started += 1
+        return NodeProcess(name, cmd, env, self.log_dir, cpus)
 
     def start_node(self, package: str, exe: str, name: str | None = None,
                    params: Mapping[str, object] | None = None,
@@ -423,19 +436,14 @@ class ProcessGraph:
                 tuple(ros_args(m.get("params"), m.get("remaps"), m.get("params_file"),
                                m.get("name")))))
         names = [str(m.get("name") or m["exe"]) for m in members]
-        if cpus is None:
-            chain = [cpu_pinning.chain_cpus(n, os.environ) for n in names]
-            if all(c for c, _ in chain) and len({tuple(c) for c, _ in chain}) == 1:
-                cpus = chain[0][0]
-        container = self.start(name, executable("stiffness_bringup", "node_container")
-                               + composition.command(parts), cpus=cpus if cpus else ())
+        container = self._spawn(name, executable("stiffness_bringup", "node_container")
+                                + composition.command(parts), cpus, names)
         self.containers[name] = container
         views = []
         for index, node_name in enumerate(names):
             view = MemberProcess(container, index, len(names), node_name)
             self.nodes[node_name] = view
             views.append(view)
-        del self.nodes[name]
         for m in members:
             if m.get("ready"):
                 container.wait_for(str(m["ready"]), timeout)
@@ -450,11 +458,9 @@ class ProcessGraph:
         """{node name: Usage} of every node process now (see :func:`cpu_fractions`); a node
         of a container counts its own threads, and the container's name its shared ones."""
         out = {name: p.usage() for name, p in self.nodes.items()}
-        for name, container in self.containers.items():
-            view = next((v for v in self.nodes.values()
-                         if isinstance(v, MemberProcess) and v.container is container), None)
-            if view is not None:
-                out[name] = view.shared_usage()
+        for p in self.nodes.values():
+            if isinstance(p, MemberProcess) and p.index == 0:
+                out[p.container.name] = p.shared_usage()
         return out
 
     def processes(self) -> dict[str, list[str]]:
@@ -462,8 +468,7 @@ class ProcessGraph:
         out: dict[str, list[str]] = {}
         for name, p in self.nodes.items():
             if isinstance(p, MemberProcess):
-                owner = next(n for n, c in self.containers.items() if c is p.container)
-                out.setdefault(owner, []).append(name)
+                out.setdefault(p.container.name, []).append(name)
             else:
                 out[name] = [name]
         return out

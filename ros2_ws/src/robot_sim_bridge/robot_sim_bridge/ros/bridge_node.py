@@ -347,7 +347,6 @@ class SimBridge(Node):
         self.sim.close()
 
 
-
 def make_executor(kind: str):
     """The executor of the services/parameters side: 'single' or 'events' (experimental)."""
     if kind == "events":

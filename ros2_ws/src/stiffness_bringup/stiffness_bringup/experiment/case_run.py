@@ -18,7 +18,6 @@ import argparse
 import datetime
 import json
 import os
-import re
 import signal
 import subprocess
 import sys
@@ -130,7 +129,7 @@ def start_graph(graph: ProcessGraph, opt: graphs.GraphOptions, client_class=None
     names = [spec.name for spec in specs]
     # the plan only: every process starts on any CPU (their start-up, mostly imports, uses
     # both), each is pinned once the graph is discovered, before the robot moves (_pin_all)
-    cpus = pin_runner(opt.cpus, names, pin=False)
+    cpus = cpu_plan(opt.cpus, names)
     switch_off = switch_off and client_class.CONTROLLER in names
     split = names.index(BRIDGE) if BRIDGE in names else len(specs)
     gated = switch_off and split < len(specs) and START_GATE in specs[split].params
@@ -139,7 +138,7 @@ def start_graph(graph: ProcessGraph, opt: graphs.GraphOptions, client_class=None
         specs[split] = replace(bridge, params={**bridge.params,
                                                START_GATE: int(bridge.params[START_GATE]) + 1})
         split = len(specs)
-    started = _launch(graph, specs[:split], {}, opt.compose)
+    started = _launch(graph, specs[:split], opt.compose)
     client = client_class(graph.domain_id)
     _wait_ready(graph, specs[:split])
     if gated:
@@ -156,7 +155,7 @@ def start_graph(graph: ProcessGraph, opt: graphs.GraphOptions, client_class=None
     if gated:
         _pin_all(graph, started, cpus)
         client.open_start_gate()
-    started += _launch(graph, specs[split:], {}, opt.compose)
+    started += _launch(graph, specs[split:], opt.compose)
     _wait_ready(graph, specs[split:])
     if not gated:
         _pin_all(graph, started, cpus)
@@ -177,19 +176,18 @@ START_GATE = "lockstep_start_subscribers"
 CHAIN_CONTAINER = "sim_chain"
 
 
-def _launch(graph: ProcessGraph, specs, cpus: dict, compose: bool = False) -> list[str]:
-    """Start the node processes of ``specs`` without waiting for them (each on its ``cpus``
-    entry, if any); their names. With ``compose``, the chain's nodes among them (the bridge
+def _launch(graph: ProcessGraph, specs, compose: bool = False) -> list[str]:
+    """Start the node processes of ``specs`` without waiting for them (on any CPU: _pin_all
+    pins them later); their names. With ``compose``, the chain's nodes among them (the bridge
     and its answering controller, when both are) run in one node container, CHAIN_CONTAINER."""
     chain = [s for s in specs if s.name in cpu_pinning.CHAIN_NODES] if compose else []
     if len(chain) == 2:
-        graphs.start_composed(graph, CHAIN_CONTAINER, [replace(s, ready=None) for s in chain],
-                              cpus.get(chain[0].name))
+        graphs.start_composed(graph, CHAIN_CONTAINER, [replace(s, ready=None) for s in chain])
     elif compose and chain:
         print(f"composition off: {chain[0].name} starts apart from its chain partner")
     for spec in specs:
         if len(chain) != 2 or spec not in chain:
-            graphs.start(graph, replace(spec, ready=None), cpus.get(spec.name))
+            graphs.start(graph, replace(spec, ready=None))
     return [spec.name for spec in specs]
 
 
@@ -206,20 +204,14 @@ def _pin_all(graph: ProcessGraph, started, cpus: dict) -> None:
             print(f"cpu pinning of the runner refused ({error})")
 
 
-def pin_runner(mode: str, names, pin: bool = True) -> dict:
-    """The cpu_pinning plan of ``mode`` for the graph's nodes ``names`` (printed); with ``pin``
-    this process (the runner) is pinned to its entry at once. {} when off (or refused: printed
-    why)."""
+def cpu_plan(mode: str, names) -> dict:
+    """The cpu_pinning plan of ``mode`` for the graph's nodes ``names`` and this process (the
+    runner), printed; {} when off (or refused: printed why). _pin_all carries it out."""
     try:
         cpus = cpu_pinning.plan(mode, names, os.sched_getaffinity(0))
     except ValueError as exc:
         print(f"cpu pinning off: {exc}")
         return {}
-    if cpus and pin:
-        error = cpu_pinning.pin(os.getpid(), cpus[cpu_pinning.RUNNER])
-        if error:
-            print(f"cpu pinning off: the runner's pin was refused ({error})")
-            return {}
     print(cpu_pinning.describe(cpus))
     return cpus
 
@@ -265,14 +257,17 @@ def stop_graph(graph: ProcessGraph, first: str = BRIDGE, last: str = "bag_record
 def _wait_stopped(proc, pattern: str | None, deadline: float, poll: float = 0.01) -> None:
     """Until ``proc`` has exited or (``pattern``, a regex) printed its stop line, or the
     monotonic ``deadline``."""
-    rx = re.compile(pattern) if pattern else None
-    while proc.alive and time.monotonic() < deadline:
-        if rx is not None and rx.search(proc.log()):
-            return
+    left = max(0.0, deadline - time.monotonic())
+    if pattern is None:
         try:
-            proc.proc.wait(poll)
+            proc.proc.wait(left)
         except subprocess.TimeoutExpired:
             pass
+        return
+    try:
+        proc.wait_for(pattern, left, poll)
+    except NodeStartError:          # it exited without the line, or the time ran out
+        pass
 
 
 def check_alive(graph: ProcessGraph) -> None:

@@ -112,6 +112,35 @@ def test_deadline_loop_survives_exceptions():
     assert len(errors) > 5 and str(errors[0]) == "boom"
 
 
+def test_deadline_loop_after_step_is_outside_the_compute_time():
+    # the step computes 0.2 ms, its after step 0.5 ms: compute figures 0.2 ms, the schedule holds
+    ft = FakeTime()
+    calls, errors = [], []
+
+    def step(t):
+        calls.append(("step", t))
+        ft.t += 2e-4
+
+    def after(t):
+        calls.append(("after", t))
+        ft.t += 5e-4
+        if len(calls) == 10:
+            raise RuntimeError("after failed")
+        if len(calls) >= 400:
+            loop._stop.set()
+
+    loop = DeadlineLoop(1e-3, step, clock=ft.clock, sleep=ft.sleep, after=after,
+                        on_error=errors.append)
+    loop._run()
+    kinds = [k for k, _ in calls]
+    assert kinds == ["step", "after"] * 200          # each after follows its step, same t
+    assert all(calls[i][1] == calls[i + 1][1] for i in range(0, len(calls), 2))
+    assert loop.stats.summary().compute_max == pytest.approx(2e-4, abs=1e-9)
+    assert loop.overruns == 0 and [str(e) for e in errors] == ["after failed"]
+    starts = np.array([t for k, t in calls if k == "step"])
+    assert np.diff(starts) == pytest.approx(1e-3, abs=1e-9)
+
+
 def check_value(name, value):
     return SCHEMA.check(name, value)
 

@@ -12,14 +12,15 @@ I/O design (issue 12; measured by scripts/bench_io_floor.py): the 1 kHz path nev
 thread reads ``joint_states`` from a :class:`PolledSubscription` (raw rcl WaitSet and takes of
 the serialized bytes, parsed by :mod:`.joint_state_cdr`: no Python message is built), computes
 the cycle and publishes the command as pre-serialized bytes (names serialized once, only stamp
-and arrays patched). controller_state (decimated) and the on-change /diagnostics are only
-CAPTURED in the loop (O(1) references, ``ControllerRuntime.capture``) and handed to the executor
-through a guard condition; the executor (main thread) builds and publishes them (model maths on
-its own copy of the model; one pre-built ControllerState refilled, ``msgs.StateMessage``), and
-keeps the services, the parameters, the low-rate topics and the 1 Hz diagnostics (on the steady
-clock). In joint_states mode the loop thread publishes controller_state itself, right after the
-command of the message it is due at (the bridge is then stepping: it costs no lock-step latency,
-and saves 100 executor wakes/s and their GIL hand-overs; the executor thread's CPU halves).
+and arrays patched). The same thread then publishes controller_state (decimated to state_rate,
+and at once on a status change, then also /diagnostics) right after the command it is due at:
+off the command's latency (wall mode: the loop's ``after`` step, outside the cycle's compute
+time; joint_states mode: after the answer, while the bridge steps) and without waking the
+executor, whose wakes cost the loop thread the interpreter (GIL) at 100 Hz (wall mode, measured
+with py-spy: the executor thread held it 11 % of the time, compute p99 ~800 us). One pre-built
+ControllerState is refilled (``msgs.StateMessage``) with the model maths on the runtime's own
+copy of the model. The executor (main thread) keeps the services, the parameters, the low-rate
+topics and the 1 Hz diagnostics (on the steady clock).
 What drives a
 cycle (``loop_mode``):
 - wall: the loop thread sleeps to absolute deadlines (:mod:`control_loop`) at ``rate`` and takes
@@ -45,7 +46,6 @@ import sys
 import threading
 import time
 from array import array
-from collections import deque
 
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
@@ -130,12 +130,9 @@ class NullspaceController(Node):
         # the same, pre-serialized: per cycle only stamp and arrays are patched into the bytes
         self._cmd_cdr = JointStateWriter.build(self.rt.active)
         self._js_names: dict = {}                # joint_states names -> one list (read cache)
-        # controller_state / on-change diagnostics: the loop thread only captures (O(1)) and
-        # wakes the executor, which builds and publishes them (off the 1 kHz path)
-        self._states: deque = deque(maxlen=64)   # (StateCapture, status changed)
-        self._state_gc = self.create_guard_condition(self._publish_pending_states)
+        # controller_state / on-change diagnostics: published by the thread that cycles (the
+        # loop thread, or the executor's in timer mode), after the cycle's command
         self._state_msg = msgs.StateMessage()    # pre-built, refilled (one thread only)
-        self._inline_state = False               # joint_states mode: the loop thread publishes
         if self.mode == "joint_states":          # lock-step: every message, none lost
             js_qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=LOCKSTEP_DEPTH,
                                 reliability=ReliabilityPolicy.RELIABLE)
@@ -163,7 +160,8 @@ class NullspaceController(Node):
         elif self.mode == "wall":
             self.loop = DeadlineLoop(self.period, self._wall_cycle, self.stats,
                                      on_error=self._on_loop_error,
-                                     priority=values["realtime_priority"])
+                                     priority=values["realtime_priority"],
+                                     after=self._monitor)
             self.loop.start()
             if self.loop.priority_error:
                 self.get_logger().warning(
@@ -173,7 +171,6 @@ class NullspaceController(Node):
             elif self.loop.priority > 0:
                 self.get_logger().info(f"wall-mode loop thread at SCHED_FIFO {self.loop.priority}")
         else:
-            self._inline_state = True
             self._loop_nice = int(values["loop_nice"])
             self._thread = threading.Thread(target=self._lockstep_loop, name="lockstep_loop",
                                             daemon=True)
@@ -215,27 +212,9 @@ class NullspaceController(Node):
             self._last_status = status
             if due:
                 self._next_state = t + self.state_period
-            if self._inline_state:
-                self._publish_state(self.rt.capture())
-                if changed:
-                    self._publish_diagnostics()
-                return
-            self._states.append((self.rt.capture(), changed))
-            self._state_gc.trigger()
-
-    def _publish_pending_states(self) -> None:
-        """Executor thread: controller_state of the captures the loop queued (every status
-        change, and the newest due one), and /diagnostics if the status changed."""
-        items = []
-        while self._states:
-            items.append(self._states.popleft())
-        changed = False
-        for i, (cap, flip) in enumerate(items):
-            if flip or i == len(items) - 1:
-                self._publish_state(cap)
-            changed = changed or flip
-        if changed:
-            self._publish_diagnostics()
+            self._publish_state(self.rt.capture())
+            if changed:
+                self._publish_diagnostics()
 
     def _joint_state(self, raw: bytes):
         """(sec, nanosec, names, positions) of a raw joint_states take."""
@@ -262,13 +241,13 @@ class NullspaceController(Node):
                 self._control_started = True
                 self.stats.reset()
             self._publish_command(now_ns // 1_000_000_000, now_ns % 1_000_000_000, res)
-        self._monitor(t_mono)
 
     def _timer_cycle(self) -> None:
         """loop_mode timer: the same cycle from an rclpy timer (for comparison with wall)."""
         start = time.monotonic()
         self._wall_cycle(start)
         self.stats.record(start, time.monotonic() - start)
+        self._monitor(start)
 
     def _stamp_cycle(self, t: float):
         """joint_states mode: advance once per period of stamp time, answer every message."""

@@ -7,6 +7,9 @@ exactly 1/T as long as the step fits. Policy when late:
 - a cycle that starts late (less than ``max_lag`` behind) is run at once (catch-up keeps the mean);
 - more than ``max_lag`` behind (e.g. the process was suspended): the schedule restarts from now and
   the skipped cycles are counted in ``overruns`` (no burst of catch-up steps).
+``after(t)`` (optional) runs after each step, outside its timing: housekeeping that may follow the
+step's output in the same thread (e.g. a decimated status message) without counting as its compute
+time; it still counts towards lateness (the next deadline is what it is).
 Coarse ``time.sleep`` is used until ``spin_margin`` before the deadline, then a busy wait
 (``spin_margin`` = 0: sleep only, no CPU burnt). ``priority`` > 0 asks Linux for SCHED_FIFO at that
 priority for the loop thread only (needs CAP_SYS_NICE or an rtprio limit; if refused the loop
@@ -29,11 +32,13 @@ class DeadlineLoop:
                  max_lag: float = 0.02, spin_margin: float = 0.0,
                  on_error: Callable[[BaseException], None] | None = None,
                  clock: Callable[[], float] = time.monotonic, priority: int = 0,
-                 sleep: Callable[[float], None] = time.sleep):
+                 sleep: Callable[[float], None] = time.sleep,
+                 after: Callable[[float], None] | None = None):
         if period <= 0:
             raise ValueError(f"period must be > 0 s, got {period}")
         self.period = float(period)
         self.step = step
+        self.after = after
         self.stats = stats if stats is not None else LoopStats()
         self.max_lag = float(max_lag)
         self.spin_margin = float(spin_margin)
@@ -90,6 +95,12 @@ class DeadlineLoop:
                 if self.on_error is not None:
                     self.on_error(exc)
             self.stats.record(start, self.clock() - start)
+            if self.after is not None:
+                try:
+                    self.after(start)
+                except Exception as exc:  # noqa: BLE001 - the loop must never die
+                    if self.on_error is not None:
+                        self.on_error(exc)
             deadline += self.period
             lag = self.clock() - deadline
             if lag > self.max_lag:

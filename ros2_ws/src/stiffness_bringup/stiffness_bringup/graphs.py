@@ -287,7 +287,8 @@ def _parameters(node: str, graph: str, opt: GraphOptions) -> dict[str, object]:
 
 
 #: the nodes that subscribe joint_states (the bridge's lock-step start waits for them)
-JOINT_STATES_LISTENERS = ("nullspace_controller", "stiffness_identifier", "bag_recorder")
+JOINT_STATES_LISTENERS = ("nullspace_controller", "vsa_plan_controller", "stiffness_identifier",
+                          "bag_recorder")
 
 
 def _vsa_parameters(node: str, opt: GraphOptions) -> dict[str, object]:
@@ -301,8 +302,11 @@ def _vsa_parameters(node: str, opt: GraphOptions) -> dict[str, object]:
         return {"use_sim_time": True, "settle_time": opt.identify_settle,
                 "average_time": opt.identify_average, **_identifier_urdf(opt.case)}
     if node == "sim_bridge":
+        # the first step waits for the graph's joint_states subscribers (as graph experiment)
+        listeners = sum(n in GRAPHS["vsa_experiment"] for n in JOINT_STATES_LISTENERS)
         return {"real_time_factor": float(opt.speed), "lockstep": True, "publish_clock": True,
-                "gui": opt.gui, "sensor_noise": opt.sensor_noise}
+                "lockstep_start_subscribers": listeners, "gui": opt.gui,
+                "sensor_noise": opt.sensor_noise}
     raise KeyError(f"node {node!r} is not in graph 'vsa_experiment'")
 
 

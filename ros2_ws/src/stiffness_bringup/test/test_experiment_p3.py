@@ -3,7 +3,8 @@ springs, the plan streamer sending phi_p = h(q)[:3] and k = 1/q_c resolved so th
 shows P3's C_x(t) (compliance_model "loaded": P3's eq 7 omits the gravity stiffness dg/dq), the
 identifier measuring C_x with 2 N at t = 0 and t = 1.
 
-``scripts/run_experiment.py --case p3 --short``: the plan in 5 s of robot time, ~15 s in all."""
+``scripts/run_experiment.py --case p3 --short``: the plan in 5 s of robot time, ~15 s of robot time
+in all (the two pauses identify)."""
 import json
 import os
 import subprocess
@@ -52,6 +53,11 @@ def test_p3_short_run_meets_the_targets(p3_run):
     assert s["pauses"][-1]["error_vs_p3_model_rel"] > 0.03
     assert s["max_tracking_error_moving_m"] <= 1e-4 and s["tracking_samples"] > 100
     assert all(code == 0 for code in s["exit_codes"].values()), s["exit_codes"]
+    # composed by default (--compose, $NSC_COMPOSE): the bridge and the streamer in one process,
+    # started with the rest at once behind the robot's start gate
+    if os.environ.get("NSC_COMPOSE", "on") == "on":
+        assert sorted(s["processes"]["sim_chain"]) == ["sim_bridge", "vsa_plan_controller"]
+        assert "composition off" not in proc.stdout
     assert "| statement | P3 | ours |" in (run_dir / "report.md").read_text()
     assert "P3:" in proc.stdout and "ours:" in proc.stdout
     assert (run_dir / "p3_ellipses.png").stat().st_size > 10_000

@@ -116,9 +116,10 @@ def start_graph(graph: ProcessGraph, opt: graphs.GraphOptions, client_class=None
     lock-stepped bridge's first step waits for one joint_states subscriber more than the
     graph's listeners (its ``lockstep_start_subscribers``): the client's start gate, which the
     client opens only once the whole graph is discovered and enable(False) has been answered
-    (RunnerClient.open_start_gate), and closes after the first step. A graph whose bridge has
-    no such start condition gets its bridge launched after the switch-off instead (the order
-    before the gate)."""
+    (RunnerClient.open_start_gate), and closes after the first step. Without ``switch_off``
+    (P3: nothing to switch off) the gate waits for the discovered graph only. A graph whose
+    bridge has no such start condition gets its bridge launched after the others are ready
+    (and switched off) instead: the order before the gate."""
     if client_class is None:
         from .ros_client import RunnerClient as client_class
 
@@ -132,7 +133,7 @@ def start_graph(graph: ProcessGraph, opt: graphs.GraphOptions, client_class=None
     cpus = cpu_plan(opt.cpus, names)
     switch_off = switch_off and client_class.CONTROLLER in names
     split = names.index(BRIDGE) if BRIDGE in names else len(specs)
-    gated = switch_off and split < len(specs) and START_GATE in specs[split].params
+    gated = split < len(specs) and START_GATE in specs[split].params
     if gated:          # the robot waits for the client's gate: every process starts now
         bridge = specs[split]
         specs[split] = replace(bridge, params={**bridge.params,
@@ -148,7 +149,8 @@ def start_graph(graph: ProcessGraph, opt: graphs.GraphOptions, client_class=None
         # joint_commands: discovered by the runner is not yet matched between them; measured
         # once 12 ms later, the first 12 commands missing from the bag) gets that margin
         client.wait_for_nodes(started, settle=dds_profile.ANNOUNCEMENT_S)
-        client.enable(False)
+        if switch_off:
+            client.enable(False)
     elif switch_off:
         client.wait_for_nodes(started)
         client.enable(False)

@@ -107,6 +107,10 @@ class DrainLoop(threading.Thread):
         self._lock = threading.Lock()
         self._changed = True
         self._halt = threading.Event()
+        # in the wait set beside the subscriptions: stop() wakes the loop at once (rclpy's
+        # SIGINT handler shuts the context down without waking a raw wait set; the loop then
+        # sat out idle_timeout, 0.1 s of every node's stop)
+        self._wake = _rclpy.GuardCondition(context.handle)
         self.group = NeverExecuteGroup()
 
     def add(self, node, msg_type, topic: str, qos, handler: Callable[[list], None],
@@ -137,8 +141,12 @@ class DrainLoop(threading.Thread):
             return [e.sub for e in self._entries.values()]
 
     def stop(self, timeout: float = 2.0) -> None:
-        """End the loop (after its current wake) and drain what is queued once more."""
+        """End the loop (its wait is woken) and drain what is queued once more."""
         self._halt.set()
+        try:
+            self._wake.trigger_guard_condition()
+        except Exception:  # noqa: BLE001 - cannot wake it: it ends after its idle_timeout
+            pass
         if self.is_alive():
             self.join(timeout)
         with self._lock:
@@ -188,15 +196,16 @@ class DrainLoop(threading.Thread):
             with self._lock:
                 if self._changed:
                     entries = list(self._entries.items())
-                    ws = (_rclpy.WaitSet(len(entries), 0, 0, 0, 0, 0, self.context.handle)
+                    ws = (_rclpy.WaitSet(len(entries), 1, 0, 0, 0, 0, self.context.handle)
                           if entries else None)
                     self._changed = False
             if ws is None:
-                time.sleep(self.idle_timeout_ns * 1e-9)
+                self._halt.wait(self.idle_timeout_ns * 1e-9)
             else:
                 ws.clear_entities()
                 for _, entry in entries:
                     ws.add_subscription(entry.sub.handle)
+                ws.add_guard_condition(self._wake)
                 try:
                     ws.wait(self.idle_timeout_ns)
                 except Exception:  # noqa: BLE001 - context shutting down

@@ -68,5 +68,8 @@ def test_script_runs_standalone(tmp_path):
         assert (plots / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def test_main_returns_zero(p2, tmp_path):
+def test_main_returns_zero(p2, result, tmp_path, monkeypatch):
+    # main's own work (arguments, table, JSON, exit code) on the result the fixture built once;
+    # build() itself runs in the fixture and, inside main, in test_script_runs_standalone
+    monkeypatch.setattr(p2, "build", lambda plots=None: result)
     assert p2.main(["--json", str(tmp_path / "r.json")]) == 0

@@ -1,4 +1,5 @@
 """scripts/reproduce_paper.py and scripts/bench_core.py run end to end (no timing asserted)."""
+import importlib.util
 import json
 import os
 import subprocess
@@ -41,9 +42,18 @@ def test_reproduce_paper_json_and_plots(tmp_path):
 
 @pytest.mark.parametrize("args", [["--case", "2", "--model", "compliance", "--iterations", "30"],
                                   ["--objective", "stiffness_error", "--iterations", "30"]])
-def test_reproduce_paper_variants(tmp_path, args):
+def test_reproduce_paper_variants(tmp_path, args, monkeypatch):
+    # in-process main(argv) (test_reproduce_paper_json_and_plots runs the script as a user does);
+    # the sys.path entry and module it adds are undone afterwards
     out = tmp_path / "r.json"
-    _run(SCRIPTS / "reproduce_paper.py", *args, "--json", out)
+    spec = importlib.util.spec_from_file_location("reproduce_paper_variants", SCRIPTS / "reproduce_paper.py")
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    monkeypatch.setattr(sys, "path", list(sys.path))
+    try:
+        assert script.main([*args, "--json", str(out)]) == 0
+    finally:
+        sys.modules.pop("reproduce_p1", None)
     data = json.loads(out.read_text())
     assert len(data["objective_per_iteration"]) == 31
     assert data["objective_per_iteration"][-1] < data["objective_per_iteration"][0]

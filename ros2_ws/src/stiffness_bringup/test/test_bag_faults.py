@@ -22,6 +22,9 @@ from stiffness_bringup.testing.bag_graph import (TOPICS, published_counts, quiet
 
 pytestmark = pytest.mark.ros
 LIMIT_KIB = 256
+#: messages per topic the publisher sends (2 s at 1 kHz): the 256 KiB are full after ~720 of
+#: them (uncompressed), so the publisher goes on for more than a second after the recorder failed
+COUNT = 2000
 
 
 def _mount_tmpfs(where: Path) -> bool:
@@ -40,9 +43,10 @@ def test_disk_full_recorder_exits_non_zero_and_the_graph_goes_on(tmp_path):
         with quiet_graph(tmp_path / "logs") as graph:
             params = {"output": str(disk / "bag"), "topics": list(TOPICS), "compression": "none",
                       "flush_period": 0.1}
+            # recorder and publisher start at once; the publisher waits for the subscriptions
             if tmpfs:
                 recorder = start_recorder(graph, disk / "bag", compression="none",
-                                          flush_period=0.1)
+                                          flush_period=0.1, ready=None)
             else:   # no tmpfs: RLIMIT_FSIZE through the shell's ulimit (KiB blocks)
                 disk.mkdir(exist_ok=True)
                 cmd = ["bash", "-c", f'ulimit -f {LIMIT_KIB} && exec "$@"', "bag_recorder"] + \
@@ -50,8 +54,9 @@ def test_disk_full_recorder_exits_non_zero_and_the_graph_goes_on(tmp_path):
                     ros_args(params, name="recorder")
                 recorder = NodeProcess("recorder", cmd, graph.env, tmp_path / "logs")
                 graph.nodes["recorder"] = recorder
-                recorder.wait_for("recording to")
-            publisher = start_publisher(graph, count=4000)
+            publisher = start_publisher(graph, count=COUNT, linger=0.0, ready=None)
+            recorder.wait_for("recording to")
+            publisher.wait_for("publisher waiting")
             publisher.wait_for("publisher started")
             wait_recording(recorder)
             code = recorder.proc.wait(timeout=60)
@@ -68,7 +73,7 @@ def test_disk_full_recorder_exits_non_zero_and_the_graph_goes_on(tmp_path):
     reason = "No space left on device" if tmpfs else "File too large"
     assert reason in log, log
     assert "recorded per topic" in log          # the counts are still reported
-    assert sent == {t: 4000 for t in TOPICS}    # the publisher was not held up
+    assert sent == {t: COUNT for t in TOPICS}   # the publisher was not held up
 
 
 def test_bag_play_missing_or_truncated_bag(tmp_path):
@@ -89,9 +94,13 @@ def test_bag_play_missing_or_truncated_bag(tmp_path):
     empty.mkdir()
     (empty / "empty_0.mcap").write_bytes(b"\x89MCAP0\r\n")
     with quiet_graph(tmp_path / "logs") as graph:
+        players = {name: graph.start_node("stiffness_identification", "bag_play", name=name,
+                                          params={"bag": str(path), "rate": 20.0})
+                   for name, path in (("missing", tmp_path / "not_there"), ("empty", empty),
+                                      ("cut", bag))}      # all three at once
+
         def play(name, path):
-            proc = graph.start_node("stiffness_identification", "bag_play", name=name,
-                                    params={"bag": str(path), "rate": 20.0})
+            proc = players[name]
             return proc.proc.wait(timeout=60), proc.log()
         code, log = play("missing", tmp_path / "not_there")
         assert code == 2 and "bag_play:" in log and "no such bag" in log, log

@@ -64,12 +64,13 @@ def _count(log: str, what: str) -> int:
 def test_filter_remap_offset_and_clock(tmp_path):
     bag = _small_bag(tmp_path / "small")
     with quiet_graph(tmp_path / "logs") as graph:
-        listener = graph.start_python("listener", LISTENER.replace("{moved}", "100").replace("{kept}", "100"),
-                                      ready="listener ready")
+        # listener and player start at once; the player waits for the listener's subscriptions
+        listener = graph.start_python("listener", LISTENER.replace("{moved}", "100").replace("{kept}", "100"))
         # the plain command line (what a user types), not --ros-args
         player = graph.start("bag_play", executable("stiffness_identification", "bag_play") + [
             str(bag), "--topics", "/a", "/b", "--remap", "/a:=/moved", "/b:=/kept",
             "--start-offset", "1.0", "--rate", "2.0", "--clock", "50", "--wait-for-subscribers"])
+        listener.wait_for("listener ready")
         assert player.proc.wait(timeout=30) == 0, player.log_tail()
         listener.proc.wait(timeout=30)
         log = listener.log()
@@ -86,19 +87,20 @@ def test_filter_remap_offset_and_clock(tmp_path):
 def test_loop_replays_again_and_bad_input_is_refused(tmp_path):
     bag = _small_bag(tmp_path / "small")
     with quiet_graph(tmp_path / "logs") as graph:
-        listener = graph.start_python("listener", LISTENER.replace("{moved}", "450").replace("{kept}", "0"),
-                                      ready="listener ready")
+        # every process starts at once; the looping player waits for the listener
+        listener = graph.start_python("listener", LISTENER.replace("{moved}", "450").replace("{kept}", "0"))
         player = graph.start_node("stiffness_identification", "bag_play", params={
             "bag": str(bag), "topics": ["/a"], "remap": ["/a:=/moved"], "rate": 4.0,
             "loop": True, "wait_for_subscribers": True})
+        bad = graph.start_node("stiffness_identification", "bag_play", name="bad_rate",
+                               params={"bag": str(bag), "rate": -1.0})
+        none = graph.start_node("stiffness_identification", "bag_play", name="no_bag",
+                                params={"bag": str(tmp_path / "nope")})
+        listener.wait_for("listener ready")
         listener.proc.wait(timeout=30)
         graph.stop(["bag_play"])
         log = listener.log()
         assert _count(log, "moved") >= 450, log     # 200 per pass: the third pass was played
-        bad = graph.start_node("stiffness_identification", "bag_play", name="bad_rate",
-                               params={"bag": str(bag), "rate": -1.0})
         assert bad.proc.wait(timeout=30) == 2 and "rate must be > 0" in bad.log()
-        none = graph.start_node("stiffness_identification", "bag_play", name="no_bag",
-                                params={"bag": str(tmp_path / "nope")})
         assert none.proc.wait(timeout=30) == 2 and "no such bag" in none.log()
     assert player.proc.returncode == 0

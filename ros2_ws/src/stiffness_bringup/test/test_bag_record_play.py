@@ -1,5 +1,8 @@
 """bag_recorder and bag_play as real processes: no loss at 3 x 1 kHz (1 s of each), clean stop on SIGINT and
-SIGTERM, readable after SIGKILL, bad input, and record -> play -> record equality."""
+SIGTERM, readable after SIGKILL, bad input, and record -> play -> record equality.
+
+The SIGINT and SIGTERM recordings are of one shared run (module fixture ``signal_runs``: two
+recorders of one publisher); record -> play -> record replays its SIGINT bag."""
 from __future__ import annotations
 
 import os
@@ -11,11 +14,9 @@ import pytest
 import yaml
 from rosbags.highlevel import AnyReader
 
-from stiffness_bringup.process_graph import NodeProcess
-
 from stiffness_bringup.testing.bag_graph import (TOPICS, published_counts, quiet_graph,
-                            start_publisher,
-                            start_recorder, wait_recording)
+                                                 start_publisher, start_recorder,
+                                                 wait_bag_holds, wait_recording)
 
 from stiffness_identification.bags import bag_reader
 
@@ -34,28 +35,48 @@ def anyreader_messages(bag: Path) -> tuple[dict[str, int], dict[str, list]]:
 
 #: messages per topic of a recorded run: 1 s at 1 kHz on each of the three topics
 COUNT = 1000
+#: the recorders of the shared run, by the signal that stops each
+STOPS = {signal.SIGINT: "rec_sigint", signal.SIGTERM: "rec_sigterm"}
 
 
-def record_run(tmp_path: Path, bag: Path, stop_signal: int, count: int = COUNT):
-    with quiet_graph(tmp_path / "logs") as graph:
-        recorder = start_recorder(graph, bag)
-        publisher = start_publisher(graph, count=count)
+@pytest.fixture(scope="module")
+def signal_runs(tmp_path_factory):
+    """One 1 s run at 1 kHz recorded by two recorders at once, one stopped by SIGINT and one by
+    SIGTERM: {signal: (bag, published counts, recorder exit code, recorder log)}.
+
+    Every process starts at once; the publisher waits for both recorders' subscriptions, then
+    serves its parameter services until each bag holds its ``parameters:/seq_publisher`` record
+    (asserted by the tests), and only then are the recorders stopped."""
+    root = tmp_path_factory.mktemp("signal_runs")
+    bags = {s: root / signal.Signals(s).name.lower() for s in STOPS}
+    with quiet_graph(root / "logs") as graph:
+        recorders = {s: start_recorder(graph, bags[s], name=n, ready=None)
+                     for s, n in STOPS.items()}
+        publisher = start_publisher(graph, count=COUNT, subs=len(STOPS), linger=120.0,
+                                    ready=None)
+        for recorder in recorders.values():
+            recorder.wait_for("recording to")
+        publisher.wait_for("publisher waiting")
         publisher.wait_for("publisher started")
-        wait_recording(recorder)
-        publisher.proc.wait(timeout=60)
+        for recorder in recorders.values():
+            wait_recording(recorder)
+        publisher.wait_for(r"published \{", timeout=60)
         sent = published_counts(publisher)
-        recorder.send_signal(stop_signal)
-        recorder.proc.wait(timeout=30)
-        log = recorder.log()
-    assert recorder.proc.returncode == 0, log
-    assert "bag closed" in log
-    return sent, log
+        for s, recorder in recorders.items():
+            wait_bag_holds(recorder, bags[s], b"parameters:/seq_publisher")
+        for s, recorder in recorders.items():
+            recorder.send_signal(s)
+        for recorder in recorders.values():
+            recorder.proc.wait(timeout=30)
+        logs = {s: r.log() for s, r in recorders.items()}
+    return {s: (bags[s], sent, recorders[s].proc.returncode, logs[s]) for s in STOPS}
 
 
 @pytest.mark.parametrize("stop_signal", [signal.SIGINT, signal.SIGTERM])
-def test_records_every_message_and_finalises_on_signal(tmp_path, stop_signal):
-    bag = tmp_path / "run"
-    sent, _ = record_run(tmp_path, bag, stop_signal)
+def test_records_every_message_and_finalises_on_signal(signal_runs, stop_signal):
+    bag, sent, code, log = signal_runs[stop_signal]
+    assert code == 0, log
+    assert "bag closed" in log
     counts, msgs = anyreader_messages(bag)
     meta = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
     print(f"{signal.Signals(stop_signal).name}: published {sent}, recorded {counts}")
@@ -76,8 +97,10 @@ def test_records_every_message_and_finalises_on_signal(tmp_path, stop_signal):
 def test_sigkill_leaves_a_readable_bag(tmp_path):
     bag = tmp_path / "killed"
     with quiet_graph(tmp_path / "logs") as graph:
-        recorder = start_recorder(graph, bag, flush_period=0.2)
-        publisher = start_publisher(graph, count=4000)
+        recorder = start_recorder(graph, bag, flush_period=0.2, ready=None)
+        publisher = start_publisher(graph, count=4000, ready=None)    # both start at once
+        recorder.wait_for("recording to")
+        publisher.wait_for("publisher waiting")
         publisher.wait_for("publisher started")
         wait_recording(recorder)
         mcap = bag / "killed_0.mcap"
@@ -106,14 +129,11 @@ def test_bad_output_fails_at_start_and_unresolvable_type_is_skipped(tmp_path):
     bag.mkdir()
     (bag / "metadata.yaml").write_text("rosbag2_bagfile_information: {}\n")
     with quiet_graph(tmp_path / "logs") as graph:
-        rec = graph.start_node("stiffness_identification", "bag_recorder",
-                               params={"output": str(bag)})
-        assert rec.proc.wait(timeout=30) == 2
-        assert "already holds a bag" in rec.log()
-        rec = graph.start_node("stiffness_identification", "bag_recorder", name="rec_ro",
-                               params={"output": "/proc/not_here/run"})
-        assert rec.proc.wait(timeout=30) == 2
-        assert "bag_recorder:" in rec.log()
+        # every process starts at once (their start-ups overlap); each is then waited on
+        rec_bad = graph.start_node("stiffness_identification", "bag_recorder",
+                                   params={"output": str(bag)})
+        rec_ro = graph.start_node("stiffness_identification", "bag_recorder", name="rec_ro",
+                                  params={"output": "/proc/not_here/run"})
         # a recorder that cannot see stiffness_msgs' interface files skips that topic
         env = dict(graph.env)
         env["AMENT_PREFIX_PATH"] = os.pathsep.join(
@@ -122,10 +142,18 @@ def test_bad_output_fails_at_start_and_unresolvable_type_is_skipped(tmp_path):
         from stiffness_bringup.process_graph import executable, ros_args
         cmd = executable("stiffness_identification", "bag_recorder") + ros_args(
             {"output": str(tmp_path / "partial")}, name="rec_partial")
-        rec = NodeProcess("rec_partial", cmd, env, tmp_path / "logs")
-        graph.nodes["rec_partial"] = rec
+        graph_env, graph.env = graph.env, env     # graph.start: env + the graph's DDS profile
+        try:
+            rec = graph.start("rec_partial", cmd)
+        finally:
+            graph.env = graph_env
+        state_pub = graph.start_python("state_pub", STATE_PUBLISHER)
+        assert rec_bad.proc.wait(timeout=30) == 2
+        assert "already holds a bag" in rec_bad.log()
+        assert rec_ro.proc.wait(timeout=30) == 2
+        assert "bag_recorder:" in rec_ro.log()
         rec.wait_for("recording to")
-        state_pub = graph.start_python("state_pub", STATE_PUBLISHER, ready="state publisher up")
+        state_pub.wait_for("state publisher up")
         rec.wait_for(r"not recording /controller_state", timeout=30)
         rec.wait_for(r"recording /joint_states ", timeout=30)
         # evidence that messages reached the recorder: joint_states published after the
@@ -158,15 +186,18 @@ while rclpy.ok():
 """
 
 
-def test_record_play_record_gives_the_same_messages(tmp_path):
-    first = tmp_path / "first"
-    sent, _ = record_run(tmp_path, first, signal.SIGINT, count=COUNT)
+def test_record_play_record_gives_the_same_messages(tmp_path, signal_runs):
+    # the first recording: the shared run's SIGINT bag (1 s at 1 kHz, checked above)
+    first, _, code, log = signal_runs[signal.SIGINT]
+    assert code == 0, log
+    assert "bag closed" in log
     second = tmp_path / "second"
     with quiet_graph(tmp_path / "logs2") as graph:
-        recorder = start_recorder(graph, second)
+        recorder = start_recorder(graph, second, ready=None)      # both start at once
         player = graph.start_node("stiffness_identification", "bag_play",
                                   params={"bag": str(first), "wait_for_subscribers": True,
                                           "rate": 1.0})
+        recorder.wait_for("recording to")
         wait_recording(recorder)
         assert player.proc.wait(timeout=60) == 0, player.log_tail()
         assert f"played {3 * COUNT} messages" in player.log()
@@ -186,8 +217,10 @@ def test_record_play_record_gives_the_same_messages(tmp_path):
 def test_best_effort_publisher_is_matched_and_its_qos_recorded(tmp_path):
     bag = tmp_path / "be"
     with quiet_graph(tmp_path / "logs") as graph:
-        recorder = start_recorder(graph, bag)
-        publisher = start_publisher(graph, count=300, rate=300.0, reliability="BEST_EFFORT")
+        recorder = start_recorder(graph, bag, ready=None)             # both start at once
+        publisher = start_publisher(graph, count=300, rate=1000.0, reliability="BEST_EFFORT",
+                                    linger=0.0, ready=None)
+        recorder.wait_for("recording to")
         wait_recording(recorder)
         publisher.proc.wait(timeout=60)
         recorder.stop()

@@ -11,6 +11,9 @@
 - generated bad identify requests (hypothesis: negative/NaN/huge times, zero, NaN, absurd forces,
   forces off the task axes): each refused at once with its reason (response, refused estimate
   on stiffness_estimate, log), the node stays up and then still identifies (last good state).
+
+The tests share one bridge + identifier graph (module scope; file order): the kill test is last,
+since it kills the graph's identifier.
 """
 from __future__ import annotations
 
@@ -50,57 +53,6 @@ def request(forces=(), settle=0.2, average=0.2, negatives=True, zero=True):
 def bridge_has(param: str) -> bool:
     from robot_sim_bridge.sim.params import SCHEMA
     return param in SCHEMA
-
-
-def test_killed_mid_procedure_wrench_per_contract_and_restart_identifies(tmp_path):
-    from geometry_msgs.msg import WrenchStamped
-    from stiffness_msgs.srv import Identify
-    with bridge_and_identifier(tmp_path) as graph, client_node(graph) as node:
-        applied = node.subscribe("applied_wrench", WrenchStamped, keep=50)
-        cli = node.node.create_client(Identify, "identify")
-        assert cli.wait_for_service(timeout_sec=30.0)
-        cli.call_async(request(settle=2.0, average=2.0))      # long plateaus: killed in one
-        node.wait_for(lambda: node.latest("applied_wrench") is not None
-                      and node.latest("applied_wrench").wrench.force.x > 70.0, timeout=120.0)
-        graph.nodes["stiffness_identifier"].send_signal(signal.SIGKILL)
-        assert graph.nodes["stiffness_identifier"].proc.wait(timeout=10) == -signal.SIGKILL
-        node.sleep_robot(0.5)
-        force = node.latest("applied_wrench").wrench.force
-        if bridge_has("wrench_timeout"):       # a bridge that times the wrench out
-            node.sleep_robot(float(node.get_parameters("sim_bridge", "wrench_timeout")
-                                   ["wrench_timeout"]) + 0.2)
-            force = node.latest("applied_wrench").wrench.force
-            assert math.hypot(force.x, force.y) == 0.0
-        else:                                  # one-shot contract: the last force is held
-            print(f"\nafter SIGKILL of the identifier the bridge holds F = "
-                  f"({force.x:.1f}, {force.y:.1f}) N (one-shot external_wrench)")
-            assert force.x == pytest.approx(74.0) and force.y == pytest.approx(0.0)
-        assert graph.nodes["sim_bridge"].alive
-        # the killed process's DDS endpoints linger until its lease runs out (20 s), so "the
-        # identify service is there" may mean the dead server: a request sent before the new
-        # server is discovered would reach the dead one only. So the new server is waited for by
-        # the GID of its request reader, one the dead server did not have.
-        dead = identify_servers(node)
-        # a new identifier process (same node name and parameters) identifies again
-        cmd = executable("stiffness_identification", "stiffness_identifier") + ros_args(
-            {"use_sim_time": True}, params_file=CONFIG)
-        graph.start("stiffness_identifier_2", cmd, ready="stiffness_identifier ready", timeout=60)
-        node.wait_for(lambda: identify_servers(node) - dead, timeout=30.0,
-                      what="the new identifier's identify server")
-        node.wait_for_graph(subscriptions=["tcp_displacement"], services={"identify": Identify},
-                            timeout=30.0, settle=0.5)
-        print(f"identify servers: {len(dead)} dead one(s) listed after the kill, "
-              f"{len(identify_servers(node) & dead)} still listed when the new one is asked")
-        res = node.call(Identify, "identify", request(settle=0.3, average=0.3))
-        assert res.success and res.estimate.valid, res.message
-        # the identifier saw zero force applied before it answered (stamped before the estimate):
-        # wait until this client has an applied_wrench that recent, not for a time
-        t_est = stamp_of(res.estimate)
-        node.wait_for(lambda: stamp_of(node.latest("applied_wrench")) >= t_est, timeout=60.0,
-                      what=f"an applied_wrench stamped after the estimate ({t_est:.3f} s)")
-        force = node.latest("applied_wrench").wrench.force
-        assert math.hypot(force.x, force.y) == 0.0       # released at the end
-        del applied
 
 
 # --- generated bad requests against one running identifier --------------------------------
@@ -156,7 +108,7 @@ def test_after_bad_requests_the_node_is_up_logged_each_and_still_identifies(runn
         assert f"identify refused: {reason}" in log
     assert len(re.findall(r"identify refused: ", log)) >= len(SENT)
     print(f"\n{len(SENT)} bad requests refused; reasons e.g. {sorted(set(SENT))[:4]}")
-    res = node.call(Identify, "identify", request(settle=0.3, average=0.3))
+    res = node.call(Identify, "identify", request(settle=0.2, average=0.2))
     assert res.success and res.estimate.valid, res.message
     k = np.array(res.estimate.stiffness.data)
     assert k.size == 4 and np.all(np.isfinite(k))
@@ -199,3 +151,57 @@ def test_a_starved_identifier_measures_the_lost_window_again_and_identifies(runn
           f"window, {lost} lost (sequence gaps); measured again -> {res.message}")
     assert float(again[2]) == a and taken < needed and lost > 0
     assert proc.alive
+
+
+def test_killed_mid_procedure_wrench_per_contract_and_restart_identifies(running):
+    """Last of the module: it kills the shared graph's identifier (its restarted one serves no
+    other test). The procedure starts at +74 N (no zero plateau, a 1 s zero reference) and that
+    plateau lasts 4 s of robot time (settle 1 s + average 3 s): killed in it."""
+    from geometry_msgs.msg import WrenchStamped
+    from stiffness_msgs.srv import Identify
+    graph, node = running
+    applied = node.subscribe("applied_wrench", WrenchStamped, keep=50)
+    cli = node.node.create_client(Identify, "identify")
+    assert cli.wait_for_service(timeout_sec=30.0)
+    cli.call_async(request(settle=1.0, average=3.0, zero=False))   # a long plateau: killed in it
+    node.wait_for(lambda: node.latest("applied_wrench") is not None
+                  and node.latest("applied_wrench").wrench.force.x > 70.0, timeout=120.0)
+    graph.nodes["stiffness_identifier"].send_signal(signal.SIGKILL)
+    assert graph.nodes["stiffness_identifier"].proc.wait(timeout=10) == -signal.SIGKILL
+    node.sleep_robot(0.5)
+    force = node.latest("applied_wrench").wrench.force
+    if bridge_has("wrench_timeout"):       # a bridge that times the wrench out
+        node.sleep_robot(float(node.get_parameters("sim_bridge", "wrench_timeout")
+                               ["wrench_timeout"]) + 0.2)
+        force = node.latest("applied_wrench").wrench.force
+        assert math.hypot(force.x, force.y) == 0.0
+    else:                                  # one-shot contract: the last force is held
+        print(f"\nafter SIGKILL of the identifier the bridge holds F = "
+              f"({force.x:.1f}, {force.y:.1f}) N (one-shot external_wrench)")
+        assert force.x == pytest.approx(74.0) and force.y == pytest.approx(0.0)
+    assert graph.nodes["sim_bridge"].alive
+    # the killed process's DDS endpoints linger until its lease runs out (20 s), so "the
+    # identify service is there" may mean the dead server: a request sent before the new
+    # server is discovered would reach the dead one only. So the new server is waited for by
+    # the GID of its request reader, one the dead server did not have.
+    dead = identify_servers(node)
+    # a new identifier process (same node name and parameters) identifies again
+    cmd = executable("stiffness_identification", "stiffness_identifier") + ros_args(
+        {"use_sim_time": True}, params_file=CONFIG)
+    graph.start("stiffness_identifier_2", cmd, ready="stiffness_identifier ready", timeout=60)
+    node.wait_for(lambda: identify_servers(node) - dead, timeout=30.0,
+                  what="the new identifier's identify server")
+    node.wait_for_graph(subscriptions=["tcp_displacement"], services={"identify": Identify},
+                        timeout=30.0, settle=0.5)
+    print(f"identify servers: {len(dead)} dead one(s) listed after the kill, "
+          f"{len(identify_servers(node) & dead)} still listed when the new one is asked")
+    res = node.call(Identify, "identify", request(settle=0.2, average=0.2))
+    assert res.success and res.estimate.valid, res.message
+    # the identifier saw zero force applied before it answered (stamped before the estimate):
+    # wait until this client has an applied_wrench that recent, not for a time
+    t_est = stamp_of(res.estimate)
+    node.wait_for(lambda: stamp_of(node.latest("applied_wrench")) >= t_est, timeout=60.0,
+                  what=f"an applied_wrench stamped after the estimate ({t_est:.3f} s)")
+    force = node.latest("applied_wrench").wrench.force
+    assert math.hypot(force.x, force.y) == 0.0       # released at the end
+    del applied

@@ -22,6 +22,10 @@ pytestmark = pytest.mark.ros
 SPEED = 0.2     # rad/s null-space speed limit (P1: 0.05 rad/s)
 ONLINE_SPEED = 0.1   # rad/s during the online run (2x P1)
 RUN = 10.0      # s of sim time of null-space motion (P1: 40 s; 10 s at 4x covers P1's run)
+# the identifier's settle_time (config: 1 s) before the run: after zero_reference (the arm at rest,
+# unloaded) and after the column force is applied. The arm settles within it: the static tests
+# identify within 2 % after 0.3 s plateaus, and the column's recording starts after it
+SETTLE = 0.3
 
 
 def enable(client, on: bool):
@@ -37,7 +41,8 @@ def trigger(client, name):
 
 def test_column_run_case1_exc1_within_0_01_mm_rms_of_compliance_model(tmp_path):
     from stiffness_msgs.msg import StiffnessEstimate
-    with bridge_and_identifier(tmp_path, ident_extra={"result_dir": str(tmp_path)},
+    with bridge_and_identifier(tmp_path, ident_extra={"result_dir": str(tmp_path),
+                                                      "settle_time": SETTLE},
                                controller={"max_nullspace_speed": SPEED}) as graph, \
             client_node(graph) as c:
         enable(c, False)
@@ -92,7 +97,7 @@ def test_online_rls_follows_compliance_model_during_nullspace_motion(tmp_path):
     run = 7.0
     speed = ONLINE_SPEED
     with bridge_and_identifier(tmp_path, controller={"max_nullspace_speed": speed},
-                               ident_extra={"result_dir": str(tmp_path),
+                               ident_extra={"result_dir": str(tmp_path), "settle_time": SETTLE,
                                             "model_configuration": "commanded"}) as graph, \
             client_node(graph) as c:
         enable(c, False)

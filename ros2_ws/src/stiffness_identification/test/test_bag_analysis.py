@@ -3,9 +3,8 @@ and bags with topics missing (the report must say what it could not do). The sam
 through bag_play and re-recorded by bag_recorder: stiffness_bringup/test/test_bag_analysis_replay.py."""
 from __future__ import annotations
 
+import importlib.util
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -25,12 +24,20 @@ def synthetic_bag(tmp_path_factory):
     return run, bag
 
 
-def test_report_on_synthetic_run(synthetic_bag, tmp_path):
+@pytest.fixture(scope="module")
+def analyze_bag_script():
+    """scripts/analyze_bag.py as a module: its main(argv) in-process (the script is run as a user
+    runs it, in a subprocess, by test_bag_report_page.py's --html test)."""
+    spec = importlib.util.spec_from_file_location("analyze_bag_script", SCRIPT)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_report_on_synthetic_run(synthetic_bag, analyze_bag_script, tmp_path):
     run, bag = synthetic_bag
     out = tmp_path / "report"
-    result = subprocess.run([sys.executable, str(SCRIPT), str(bag), "-o", str(out)],
-                            capture_output=True, text=True, timeout=120)
-    assert result.returncode == 0, result.stderr
+    assert analyze_bag_script.main([str(bag), "-o", str(out)]) == 0
     report = json.loads((out / "report.json").read_text())
     run.check_analysis(report, exact_times=True)
     assert report["counts"] == {"/joint_states": 4001, "/applied_wrench": 4001,
@@ -60,3 +67,20 @@ def test_missing_topics_degrade_gracefully(synthetic_bag, tmp_path):
     assert any("K_q: P1's" in n for n in report["set_up"]["notes"])
     md = (tmp_path / "out" / "report.md").read_text()
     assert "## Missing" in md and "controller_state" in md
+
+
+def test_synthetic_messages_equal_a_per_message_robot_config_lookup():
+    """SyntheticRun.messages() looks the case's robot config up once, not per message (a pure
+    speed-up): the lookup is memoised, so the messages equal those of a per-message lookup."""
+    run = SyntheticRun(plateau=0.05, motion=0.2)
+    assert run.case.robot_config is run.case.robot_config
+    seen = set()
+    for t, topic, msg in run.messages():
+        seen.add(topic)
+        if topic == "/joint_states":
+            joints = run.case.robot_config.to_joints(run.q_at(t), run.case.setup)
+            assert msg["name"] == list(run.case.robot_config.joints)
+            assert msg["position"] == [joints[j] for j in msg["name"]]
+        elif topic == "/controller_state":
+            assert msg["joint_names"] == list(run.case.active_joints)
+    assert seen == set(TYPES)

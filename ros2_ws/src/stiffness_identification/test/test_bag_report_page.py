@@ -37,9 +37,16 @@ def slow_recorded_bag(tmp_path_factory):
     return run, w.close()
 
 
-def test_analysis_runs_on_robot_time(slow_recorded_bag, tmp_path):
-    run, bag = slow_recorded_bag
-    report = analyze(bag, tmp_path / "a")
+@pytest.fixture(scope="module")
+def slow_report(slow_recorded_bag, tmp_path_factory):
+    """analyze() on that bag, once for the tests that read its report and report.md."""
+    out = tmp_path_factory.mktemp("slow_report") / "a"
+    return analyze(slow_recorded_bag[1], out), out
+
+
+def test_analysis_runs_on_robot_time(slow_recorded_bag, slow_report):
+    run, _ = slow_recorded_bag
+    report, _ = slow_report
     assert report["time_base"] == TIME_BASE_STAMPS
     # the recorder saw 4.7x longer; the run is what the stamps say
     assert report["duration_s"] == pytest.approx(run.duration, abs=0.02)
@@ -47,10 +54,9 @@ def test_analysis_runs_on_robot_time(slow_recorded_bag, tmp_path):
     assert ident["valid"] and ident["t"][1] <= run.t_static + 0.05
 
 
-def test_report_md_side_by_side_first_with_per_entry_errors(slow_recorded_bag, tmp_path):
-    _, bag = slow_recorded_bag
-    report = analyze(bag, tmp_path / "a")
-    md = (tmp_path / "a" / "report.md").read_text()
+def test_report_md_side_by_side_first_with_per_entry_errors(slow_report):
+    report, out = slow_report
+    md = (out / "report.md").read_text()
     headings = re.findall(r"^## (.*)$", md, flags=re.M)
     assert headings[0].startswith("Side by side")
     assert "| model `compliance` at that configuration |" in md and "per entry" in md

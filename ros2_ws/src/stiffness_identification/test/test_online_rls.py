@@ -14,18 +14,20 @@ DT = 1e-3
 
 
 def run(k_of_t, t_end, tau=1.0, freq=1.0, noise=0.0, res=3e-6, seed=0, offset=(5e-5, -2e-5)):
+    """k_of_t maps the time array (n,) to the stiffness series (n, 2, 2); the model side (inverses,
+    displacements, noise) is computed for all samples at once, the RLS runs sample by sample."""
     rng = np.random.default_rng(seed)
     rls = RecursiveCompliance(forgetting=forgetting_factor(tau, DT))
     t = np.arange(0.0, t_end, DT)
     f = rotating_force(t, 74.0, freq)
-    est, mod = [], []
-    for ti, fi in zip(t, f):
-        k = k_of_t(ti)
-        dx = np.linalg.solve(k, fi) + offset + noise * rng.standard_normal(2)
-        rls.update(fi, np.round(dx / res) * res)
+    k = np.broadcast_to(k_of_t(t), (t.size, 2, 2))
+    dx = np.linalg.solve(k, f[:, :, None])[:, :, 0] + offset + noise * rng.standard_normal((t.size, 2))
+    meas = np.round(dx / res) * res
+    est = []
+    for fi, mi in zip(f, meas):
+        rls.update(fi, mi)
         est.append(rls.compliance.copy())
-        mod.append(np.linalg.inv(k))
-    return t, rls, np.array(est), np.array(mod)
+    return t, rls, np.array(est), np.linalg.inv(k)
 
 
 def test_forgetting_factor_and_time_constant():
@@ -37,7 +39,7 @@ def test_forgetting_factor_and_time_constant():
 
 
 def test_constant_stiffness_is_recovered_with_offset():
-    t, rls, est, mod = run(lambda _: K_IN, 4.0, noise=1e-6)
+    t, rls, est, mod = run(lambda t: K_IN, 4.0, noise=1e-6)
     assert relative_error(rls.stiffness, K_IN) < 0.01
     np.testing.assert_allclose(rls.offset, [5e-5, -2e-5], atol=1e-6)
     k_t = [np.linalg.inv(c) if np.linalg.eigvalsh(c)[0] > 0 else np.full((2, 2), np.inf) for c in est]
@@ -51,14 +53,14 @@ def test_drifting_stiffness_is_tracked_with_a_lag_near_tau():
     # the tracking error is lag x rate of change of K: τ = 0.25 s, f = 2 Hz keeps it < 5 % here
     # (τ = 0.5 s gives 7 % in the first seconds, where K_x changes fastest)
     t_end, tau = 20.0, 0.25
-    def k_of_t(ti):  # compliance moves linearly from K_in to K_steady (a null-space run)
-        s = min(ti / t_end, 1.0)
+    def k_of_t(t):  # compliance moves linearly from K_in to K_steady (a null-space run)
+        s = np.minimum(t / t_end, 1.0)[:, None, None]
         return np.linalg.inv((1 - s) * np.linalg.inv(K_IN) + s * np.linalg.inv(K_STEADY))
     t, rls, est, mod = run(k_of_t, t_end, tau=tau, freq=2.0)
     keep = t > 3.0
     lag, rms = best_lag(t[keep], est[keep], mod[keep], max_lag=2.0)
     assert 0.5 * tau < lag < 1.5 * tau
-    err = np.array([relative_error(np.linalg.inv(c), np.linalg.inv(cm)) for c, cm in zip(est, mod)])
+    err = np.array([relative_error(k, km) for k, km in zip(np.linalg.inv(est), np.linalg.inv(mod))])
     ts = settling_time(t, err, 0.05)
     assert ts < 3.0 and err[t >= ts].max() <= 0.05
     # compared with the model delayed by the lag, the estimate is much closer

@@ -75,9 +75,9 @@ def test_memory_is_flat_once_the_series_spans_its_horizon():
     rate x horizon / chunk (+1) from 20 s on -- no growth with run time."""
     s = StampedSeries(10**6, horizon=20.0, chunk=2048)
     held = []
+    stamps, zeros = np.arange(600_000) * 1e-3, np.zeros((5, 3))   # extend() copies what it keeps
     for k in range(0, 600_000, 5):
-        t = (k + np.arange(5)) * 1e-3
-        s.extend(t, np.zeros((5, 3)))
+        s.extend(stamps[k:k + 5], zeros)
         if k % 10_000 == 0:
             held.append(len(s._chunks))
     assert 19_999 <= len(s) <= 20_001 and s.oldest() >= 599.999 - 20.0

@@ -6,18 +6,23 @@ import json
 import os
 import random
 import re
+import sys
 import textwrap
 import time
 from pathlib import Path
 
-from stiffness_bringup.process_graph import MAX_DOMAIN_ID, ProcessGraph
+from stiffness_bringup import dds_profile
+from stiffness_bringup.process_graph import MAX_DOMAIN_ID, NodeProcess, ProcessGraph
 
 #: The test topics: two JointStates and a Vector3Stamped, like the graph's 1 kHz topics.
 TOPICS = ("/joint_states", "/joint_commands", "/tcp_displacement")
+#: s between two heartbeats of the sequence publisher's writers (see start_publisher)
+PUBLISHER_HEARTBEAT_S = 0.1
 
 PUBLISHER = textwrap.dedent("""
     import json, sys, time
     import rclpy
+    import rclpy.executors
     from rclpy.node import Node
     from rclpy.qos import QoSProfile, ReliabilityPolicy
     from sensor_msgs.msg import JointState
@@ -64,10 +69,13 @@ PUBLISHER = textwrap.dedent("""
     print("published " + json.dumps(dict(zip(["/joint_states", "/joint_commands",
                                               "/tcp_displacement"], sent))), flush=True)
     end = time.monotonic() + {linger}
-    while time.monotonic() < end:      # keep serving the parameter services meanwhile
-        rclpy.spin_once(node, timeout_sec=0.05)
+    try:          # keep serving the parameter services meanwhile (SIGINT ends the wait)
+        while time.monotonic() < end and rclpy.ok():
+            rclpy.spin_once(node, timeout_sec=0.05)
+    except (KeyboardInterrupt, rclpy.executors.ExternalShutdownException):
+        pass
     node.destroy_node()
-    rclpy.shutdown()
+    rclpy.try_shutdown()
 """)
 
 
@@ -112,10 +120,35 @@ def quiet_graph(log_dir: Path) -> ProcessGraph:
 
 def start_publisher(graph: ProcessGraph, name: str = "publisher", count: int = 3000,
                     rate: float = 1000.0, reliability: str = "RELIABLE", subs: int = 1,
-                    linger: float = 1.5):
+                    linger: float = 1.5, ready: str | None = "publisher waiting"):
+    """The sequence publisher: waits for ``subs`` subscriptions per topic, publishes ``count``
+    messages per topic at ``rate`` Hz, logs ``published {...}``, then serves its parameter
+    services for ``linger`` s (or until SIGINT) and exits. ``ready=None``: do not wait for
+    its start (start it beside the recorders, then ``wait_for("publisher waiting")``)."""
     code = PUBLISHER.format(count=count, rate=rate, reliability=reliability, subs=subs,
                             linger=linger)
-    return graph.start_python(name, code, ready="publisher waiting")
+    if dds_profile.user_profile(graph.env):      # the user's profile is kept as it is
+        return graph.start_python(name, code, ready=ready)
+    # the graph's participant profile plus a writer heartbeat every PUBLISHER_HEARTBEAT_S s:
+    # the readers acknowledge the last messages at the next heartbeat, so wait_for_all_acked
+    # ends that long after the last message (Fast DDS's default period, 3 s, otherwise)
+    profile = graph.log_dir / f"fastdds_{name}.xml"
+    profile.parent.mkdir(parents=True, exist_ok=True)
+    ns = int(round(PUBLISHER_HEARTBEAT_S * 1e9))
+    profile.write_text(dds_profile.profile_xml().replace("</profiles>", f"""\
+  <data_writer profile_name="seq_publisher" is_default_profile="true">
+    <times><heartbeatPeriod><sec>0</sec><nanosec>{ns}</nanosec></heartbeatPeriod></times>
+  </data_writer>
+</profiles>"""))
+    env = dict(graph.env)
+    for var in dds_profile.USER_ENV + (dds_profile.OURS_ENV,):
+        env.pop(var, None)
+    env[dds_profile.ENV] = str(profile)    # participant ID: automatic (< dds_profile.FIRST_ID)
+    proc = NodeProcess(name, [sys.executable, "-c", code], env, graph.log_dir)
+    graph.nodes[name] = proc
+    if ready:
+        proc.wait_for(ready)
+    return proc
 
 
 def published_counts(proc) -> dict[str, int]:
@@ -125,12 +158,31 @@ def published_counts(proc) -> dict[str, int]:
 
 
 def start_recorder(graph: ProcessGraph, bag: Path, topics=TOPICS, name: str = "recorder",
-                   **params):
+                   ready: str | None = "recording to", **params):
+    """A bag_recorder process; ``ready=None``: do not wait for its ``recording to`` (start
+    it beside the other processes, then wait)."""
     params = {"output": str(bag), "topics": list(topics), **params}
     return graph.start_node("stiffness_identification", "bag_recorder", name=name,
-                            params=params, ready="recording to")
+                            params=params, ready=ready)
 
 
 def wait_recording(proc, topics=TOPICS, timeout: float = 30.0) -> None:
     for topic in topics:
         proc.wait_for(rf"recording {re.escape(topic)} ", timeout)
+
+
+def wait_bag_holds(proc, bag: Path, needle: bytes, timeout: float = 30.0,
+                   poll: float = 0.05) -> None:
+    """Block until the recording process ``proc``'s MCAP file in ``bag`` holds ``needle``
+    (e.g. the name of a metadata record: the recorder writes those outside the chunks, so they
+    show in the file at its next flush); AssertionError if the recorder exits first or the time
+    runs out."""
+    deadline = time.monotonic() + timeout
+    while True:
+        for mcap in Path(bag).glob("*.mcap"):
+            if needle in mcap.read_bytes():
+                return
+        assert proc.alive, f"{proc.name} exited before {needle!r} was in {bag}:\n{proc.log_tail()}"
+        assert time.monotonic() < deadline, \
+            f"no {needle!r} in {bag} within {timeout:.0f} s:\n{proc.log_tail()}"
+        time.sleep(poll)

@@ -44,16 +44,22 @@ def bridge_and_identifier(tmp_path, bridge_extra=None, ident_extra=None, control
             # controller then never saw the first step (a LOCKSTEP_TIMEOUT stall at t = 0)
             bridge.update(lockstep=True, lockstep_timeout=LOCKSTEP_TIMEOUT,
                           lockstep_start_subscribers=2)
-        graph.start_node("robot_sim_bridge", "sim_bridge", params=bridge,
-                         ready="sim_bridge ready", timeout=60)
+        # the processes start at once (their start-ups overlap), then each is waited for: the
+        # bridge's robot time starts with it either way, and a lock-stepped bridge takes its first
+        # step only once both joint_states subscribers are there
+        ready = {"sim_bridge": "sim_bridge ready",
+                 "stiffness_identifier": "stiffness_identifier ready"}
+        graph.start_node("robot_sim_bridge", "sim_bridge", params=bridge)
         graph.start_node("stiffness_identification", "stiffness_identifier",
-                         params_file=CONFIG, params={"use_sim_time": True, **(ident_extra or {})},
-                         ready="stiffness_identifier ready", timeout=60)
+                         params_file=CONFIG, params={"use_sim_time": True, **(ident_extra or {})})
         if controller is not None:
             graph.start_node(
                 "nullspace_stiffness_controller", "nullspace_controller",
                 params_file=f"{share('nullspace_stiffness_controller')}/config/sia10f_planar.yaml",
-                params={**CONTROLLER, **controller}, ready="nullspace_controller ready", timeout=60)
+                params={**CONTROLLER, **controller})
+            ready["nullspace_controller"] = "nullspace_controller ready"
+        for name, line in ready.items():
+            graph.nodes[name].wait_for(line, timeout=60)
         yield graph
         if controller is not None:   # the bridge first: no wait of its shutdown is counted
             graph.stop(["sim_bridge"])

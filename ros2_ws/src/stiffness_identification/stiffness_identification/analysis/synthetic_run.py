@@ -89,11 +89,13 @@ class SyntheticRun:
         """Yield (t, topic, message dict) in time order."""
         n = int(self.duration * self.rate)
         every = int(round(self.rate / self.state_rate))
-        names = list(self.case.robot_config.joints)
+        config = self.case.robot_config        # looked up once (Case.robot_config searches the share dirs)
+        active = tuple(self.case.active_joints)
+        names = list(config.joints)
         for i in range(n + 1):
             t = i / self.rate
             q = self.q_at(t)
-            joints = self.case.robot_config.to_joints(q, self.case.setup)
+            joints = config.to_joints(q, self.case.setup)
             yield t, "/joint_states", {"header": _header(t), "name": names,
                                        "position": [joints[j] for j in names]}
             F = self.force_at(t)
@@ -106,7 +108,7 @@ class SyntheticRun:
             if i % every == 0:
                 J = self.robot.jacobian(q)
                 yield t, "/controller_state", {
-                    "header": _header(t), "joint_names": list(self.case.active_joints),
+                    "header": _header(t), "joint_names": list(active),
                     "position_command": q.tolist(), "position_measured": q.tolist(),
                     "objective": "offdiag", "objective_value": self.objective.value(q),
                     "tcp_position": self.robot.fk(q).tolist(),

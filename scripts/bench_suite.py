@@ -18,6 +18,7 @@ from __future__ import annotations
 import collections
 import os
 import re
+import signal
 import subprocess
 import sys
 import threading
@@ -107,6 +108,10 @@ def main() -> int:
     load = os.getloadavg()
     sampler = Sampler()
     sampler.start()
+    # started in the background by a shell (`cmd &`), this process and everything it starts
+    # inherit SIGINT ignored: a test's plain `python -c` helper then outlives its Ctrl-C until
+    # the SIGTERM, which a foreground run (a user's, CI's) never sees. Ctrl-C as in the foreground:
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     t0 = time.monotonic()
     rc = subprocess.call([str(ROOT / "scripts" / "test.sh"), "-q", *sys.argv[1:]])
     wall = time.monotonic() - t0

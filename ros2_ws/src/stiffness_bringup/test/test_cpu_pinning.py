@@ -8,6 +8,10 @@ import pytest
 from stiffness_bringup import cpu_pinning as cp
 from stiffness_bringup.process_graph import NodeProcess
 
+#: a helper process's first line: Ctrl-C raises KeyboardInterrupt even when this test runs
+#: under a shell's background job (`cmd &`), which starts every child with SIGINT ignored (a
+#: plain Python then keeps ignoring it and waits for the stop's SIGTERM, 10 s later)
+CTRL_C = "import signal; signal.signal(signal.SIGINT, signal.default_int_handler); "
 NAMES = ["bag_recorder", "nullspace_controller", "stiffness_identifier", "sim_bridge"]
 
 
@@ -47,16 +51,6 @@ def test_explicit_lists_must_be_available_and_apart():
         cp.plan("0-1:1", NAMES, {0, 1})
 
 
-def _own_cpu() -> int:
-    """A CPU of this test process: under scripts/test.sh the xdist worker's own chain CPU
-    ($NSC_CHAIN_CPUS, set by the root conftest.py), so a process pinned here does not queue
-    behind the other worker's lock-stepped chain (nice -10, or SCHED_FIFO in wall mode) on its
-    CPU; else the highest allowed CPU."""
-    cpus, _ = cp.chain_cpus("sim_bridge", os.environ)
-    allowed = os.sched_getaffinity(0)
-    return cpus[0] if cpus and cpus[0] in allowed else max(allowed)
-
-
 def _sleeper():
     return subprocess.Popen([sys.executable, "-c", "import threading, time\n"
                              "threading.Thread(target=time.sleep, args=(30,)).start()\n"
@@ -65,7 +59,7 @@ def _sleeper():
 
 @pytest.mark.skipif(len(os.sched_getaffinity(0)) < 2, reason="needs two allowed CPUs")
 def test_pin_moves_every_thread_and_affinity_reads_it_back():
-    cpu = _own_cpu()
+    cpu = max(os.sched_getaffinity(0))
     proc = _sleeper()
     try:
         for _ in range(100):          # wait for its second thread
@@ -88,9 +82,9 @@ def test_pin_moves_every_thread_and_affinity_reads_it_back():
 
 @pytest.mark.skipif(len(os.sched_getaffinity(0)) < 2, reason="needs two allowed CPUs")
 def test_node_process_starts_on_its_cpus(tmp_path):
-    cpu = _own_cpu()
+    cpu = min(os.sched_getaffinity(0))
     # a daemon thread: SIGINT ends the process at once (a non-daemon one held it to the SIGTERM)
-    code = "import threading, time; " \
+    code = f"{CTRL_C}import threading, time; " \
            "threading.Thread(target=time.sleep, args=(30,), daemon=True).start(); " \
            "print('up', flush=True); time.sleep(30)"
     proc = NodeProcess("pinned", [sys.executable, "-c", code], dict(os.environ), tmp_path,
@@ -117,9 +111,9 @@ def test_chain_cpus_come_from_the_environment_for_chain_nodes_only():
 @pytest.mark.skipif(len(os.sched_getaffinity(0)) < 2, reason="needs two allowed CPUs")
 def test_a_graph_puts_its_chain_nodes_on_the_chain_cpus(monkeypatch, tmp_path):
     from stiffness_bringup.process_graph import ProcessGraph
-    cpu = _own_cpu()
+    cpu = max(os.sched_getaffinity(0))
     monkeypatch.setenv(cp.CHAIN_ENV, str(cpu))
-    code = "import time; print('up', flush=True); time.sleep(30)"
+    code = f"{CTRL_C}import time; print('up', flush=True); time.sleep(30)"
     with ProcessGraph(log_dir=tmp_path) as graph:
         bridge = graph.start("sim_bridge", [sys.executable, "-c", code], ready="up")
         other = graph.start("bag_recorder", [sys.executable, "-c", code], ready="up")

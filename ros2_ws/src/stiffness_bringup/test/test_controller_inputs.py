@@ -82,11 +82,12 @@ def wall(probe_class):
             ready="nullspace_controller ready", timeout=60)
         ctl.wait_for("started at", 60)
         probe = probe_class(g.domain_id)
-        # depth 5000 (5 s at 1 kHz): a test process starved for a while on the loaded machine
-        # must still find the commands commands_after asks for (depth 500 once kept only the
-        # 0.5 s after it: 0 commands in the window, seen in the suite)
+        # polled (taken in one batch when the test reads, not one executor dispatch per
+        # message: at 1 kHz those kept this process's executor busy on a loaded machine, and
+        # controller_state queued behind them); depth 5000 (5 s at 1 kHz) covers the longest
+        # interval between reads (depth 500 once kept only 0.5 s: 0 commands in a window)
         probe.subscribe("joint_commands", JointState, QoSProfile(
-            depth=5000, reliability=ReliabilityPolicy.BEST_EFFORT), keep=20000)
+            depth=5000, reliability=ReliabilityPolicy.BEST_EFFORT), keep=20000, polled=True)
         probe.subscribe("controller_state", ControllerState, keep=2000)
         probe.subscribe("/diagnostics", DiagnosticArray, keep=100)
         mode_pub = probe.publisher("fake_mode", String)

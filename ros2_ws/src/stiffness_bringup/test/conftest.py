@@ -44,10 +44,11 @@ def make_client():
 def bridge():
     """Factory: bridge(params=..., config=...) -> (graph, sim_bridge process, BridgeClient).
 
-    ``config`` names a params file of robot_sim_bridge's share/config (None: none)."""
+    ``config`` names a params file of robot_sim_bridge's share/config (None: none);
+    ``polled=False``: the client's joint_states through its executor (BridgeClient)."""
     made = []
 
-    def start(params=None, config: str | None = "sia10f_planar.yaml"):
+    def start(params=None, config: str | None = "sia10f_planar.yaml", polled: bool = True):
         # pick_domain_id() depends on the pid only; tests of other packages running at the
         # same time on this machine may land on the same domain. A second joint_states
         # publisher means exactly that: start again elsewhere.
@@ -61,7 +62,7 @@ def bridge():
                                     params_file=graphs.config_path("robot_sim_bridge", config)
                                     if config else None,
                                     ready=READY, timeout=60.0)
-            probe = BridgeClient(graph.domain_id)
+            probe = BridgeClient(graph.domain_id, polled=polled)
             made.append(probe)
             probe.wait_for_bridge(timeout=30.0)
             time.sleep(0.3)

@@ -31,8 +31,7 @@ def watch_status(probe):
 
 
 def js_positions(probe):
-    with probe.lock:
-        return [list(m.position) for m in probe.joint_states]
+    return [list(m.position) for m in probe.snapshot("joint_states")]
 
 
 @pytest.mark.ros
@@ -42,8 +41,8 @@ def test_a_1e9_rad_command_moves_nothing_and_is_reported(bridge):
     probe.wait_sim(0.01)
     probe.wait_until(lambda: probe.pub_cmd.get_subscription_count() > 0, 20, "command sub")
     before = list(probe.latest().position)
-    with probe.lock:
-        probe.joint_states.clear()
+    probe.drain()
+    probe.clear("joint_states")
     probe.send_command(["joint_s"], [1e9])
     probe.wait_until(lambda: status().get("commands_rejected") == "1", 20, "rejection counted")
     probe.wait_sim(0.3)

@@ -42,8 +42,9 @@ def offline_run(switch_step: int, steps: int, target: float) -> np.ndarray:
 
 @pytest.mark.ros
 def test_lockstep_is_deterministic_and_waits_for_each_command(bridge):
+    # joint_states through the probe's executor: `answer` runs as each one arrives
     graph, proc, probe = bridge(params={"real_time_factor": 0.0, "lockstep": True,
-                                        "lockstep_timeout": 0.05})
+                                        "lockstep_timeout": 0.05}, polled=False)
     probe.wait_until(lambda: probe.pub_cmd.get_subscription_count() > 0, 20, "command sub")
     start = {}
     target = Q0_S + 0.01

@@ -21,12 +21,11 @@ import pytest
 
 
 def _window(probe, seconds: float):
-    with probe.lock:
-        probe.joint_states.clear()
+    probe.drain()
+    probe.clear("joint_states")
     t0 = time.monotonic()
     time.sleep(seconds)
-    with probe.lock:
-        msgs = list(probe.joint_states)
+    msgs = probe.snapshot("joint_states")
     wall = time.monotonic() - t0
     ns = np.array([m.header.stamp.sec * 10**9 + m.header.stamp.nanosec for m in msgs],
                   dtype=np.int64)

@@ -19,9 +19,8 @@ TCP_CASE1 = np.array([0.7340415705, -0.0901091696])  # tcp at CASE#1 q_in, unloa
 
 
 def _lock_error(probe, since_ns: int) -> float:
-    with probe.lock:
-        states = [m for m in probe.joint_states
-                  if m.header.stamp.sec * 10**9 + m.header.stamp.nanosec >= since_ns]
+    states = [m for m in probe.snapshot("joint_states")
+              if m.header.stamp.sec * 10**9 + m.header.stamp.nanosec >= since_ns]
     assert len(states) > 10
     return max(abs(m.position[i] - a) for m in states for i, a in LOCKED.items())
 

@@ -1,7 +1,10 @@
 """BridgeClient: a GraphClient subscribed to sim_bridge's outputs, with its inputs as methods.
 
-Records joint_states (reliable, every sample: a test must not lose what it counts),
-tcp_displacement, tcp_pose and applied_wrench; sends joint_commands (positions in rad,
+Records joint_states (reliable, every sample: a test must not lose what it counts; polled by
+default: taken in one batch whenever the test reads, ``latest``/``snapshot``/``wait_until``, from
+a 10 s deep queue, not one executor dispatch per 1 kHz message, which a loaded test process
+could not keep up with: its 1 s queue overflowed and the test saw gaps), tcp_displacement,
+tcp_pose and applied_wrench; sends joint_commands (positions in rad,
 velocities in rad/s, stamp in ns) and external_wrench (force N, torque N*m, frame base_link).
 ``sim_time()`` is the stamp of the newest joint_states (s; -1 before the first).
 """
@@ -16,15 +19,26 @@ BRIDGE_TOPICS = {"publishers": ["joint_states", "tcp_displacement", "tcp_pose", 
                  "subscriptions": ["joint_commands", "external_wrench"]}
 
 
+#: polled joint_states queue: 10 s at 1 kHz (the longest a test goes without reading)
+JOINT_STATES_DEPTH = 10_000
+
+
 class BridgeClient(GraphClient):
-    def __init__(self, domain_id: int | None = None, name: str = "bridge_probe", **kw):
+    def __init__(self, domain_id: int | None = None, name: str = "bridge_probe",
+                 polled: bool = True, **kw):
+        """``polled=False``: joint_states through the executor, 1 s deep, so that
+        ``on_joint_state`` runs as each message arrives (a test answering every step)."""
         super().__init__(domain_id, name=name, **kw)
         from geometry_msgs.msg import PoseStamped, Vector3Stamped, WrenchStamped
+        from rclpy.qos import QoSProfile, ReliabilityPolicy
         from sensor_msgs.msg import JointState
 
-        self.on_joint_state = None  # optional callback(msg) run in the executor thread
-        self.joint_states = self.subscribe("joint_states", JointState, 1000,  # 1 s at 1 kHz
-                                           callback=self._js)
+        # optional callback(msg): in the executor thread, or (polled) in the thread that reads
+        self.on_joint_state = None
+        qos = QoSProfile(depth=JOINT_STATES_DEPTH if polled else 1000,
+                         reliability=ReliabilityPolicy.RELIABLE)
+        self.joint_states = self.subscribe("joint_states", JointState, qos, callback=self._js,
+                                           polled=polled)
         self.subscribe("tcp_displacement", Vector3Stamped, 10, record=False)
         self.subscribe("tcp_pose", PoseStamped, 10, record=False)
         self.subscribe("applied_wrench", WrenchStamped, 10, record=False)

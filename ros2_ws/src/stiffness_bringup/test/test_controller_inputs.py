@@ -226,11 +226,19 @@ def test_bad_stiffness_rejected_with_reason_while_commands_flow(wall):
 Q_ACTIVE = [0.6, -1.7, 1.2]   # the fake source's joint_s, joint_u, joint_b [rad]
 
 
+def good_stiffness(probe) -> None:
+    """A valid K_xd, accepted: clears a rejection an earlier test of the module may have left
+    (one failed half-way once failed the next two on its left-over STATUS_REJECTED)."""
+    res = probe.set_parameters("nullspace_controller", desired_stiffness=[2e5, 1e5])
+    assert res[0].successful, res[0].reason
+
+
 def test_watchdog_holds_and_resumes(wall):
     """Lost joint_states (pause): stale at once, NO command while stale (issue 13), and on their
     return q_cmd re-initialises from them (first command within 1 mrad). An incomplete message
     (drop_u) from a source that is still there: stale, the command is held exactly."""
     g, probe, ctl, mode = wall
+    good_stiffness(probe)
     wait_status(probe, S.STATUS_OK)
     assert moved_since(probe, time.time()) > 1e-5
     for fake, fragment in (("pause", "stale"), ("drop_u", "missing active joint(s) ['joint_u']")):
@@ -266,6 +274,7 @@ def test_watchdog_holds_and_resumes(wall):
 
 def test_enable_service_switches_nullspace_motion(wall):
     g, probe, ctl, _ = wall
+    good_stiffness(probe)
     wait_status(probe, S.STATUS_OK)
     res = probe.call(SetBool, "/enable", SetBool.Request(data=False))
     assert res.success

@@ -50,12 +50,24 @@ FIRST_ID = 10
 ID_COUNT = 40
 
 
-def profile_xml(announcement_s: float = ANNOUNCEMENT_S, participant_id: int | None = None) -> str:
+def _duration(seconds: float) -> str:
+    sec = int(seconds)
+    return f"<sec>{sec}</sec><nanosec>{int(round((seconds - sec) * 1e9))}</nanosec>"
+
+
+def profile_xml(announcement_s: float = ANNOUNCEMENT_S, participant_id: int | None = None,
+                writer_heartbeat_s: float | None = None) -> str:
     """The XML of a default participant profile with announcement period ``announcement_s`` s
-    and, if given, participant ID ``participant_id`` (None: chosen by Fast DDS)."""
-    sec = int(announcement_s)
-    nanosec = int(round((announcement_s - sec) * 1e9))
+    and, if given, participant ID ``participant_id`` (None: chosen by Fast DDS); with
+    ``writer_heartbeat_s``, a default data writer profile whose reliable writers send a
+    heartbeat every that many s (Fast DDS default: 3 s; a reader acknowledges what it got at
+    the next heartbeat, so a writer's ``wait_for_all_acked`` ends that long after its last
+    message)."""
     pid = "" if participant_id is None else f"\n      <participantID>{int(participant_id)}</participantID>"
+    writer = "" if writer_heartbeat_s is None else f"""
+  <data_writer profile_name="stiffness_graph_writer" is_default_profile="true">
+    <times><heartbeatPeriod>{_duration(writer_heartbeat_s)}</heartbeatPeriod></times>
+  </data_writer>"""
     return f"""<?xml version="1.0" encoding="UTF-8" ?>
 <!-- stiffness_bringup.dds_profile: participants announce every {announcement_s} s -->
 <profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
@@ -63,11 +75,11 @@ def profile_xml(announcement_s: float = ANNOUNCEMENT_S, participant_id: int | No
     <rtps>{pid}
       <builtin>
         <discovery_config>
-          <leaseAnnouncement><sec>{sec}</sec><nanosec>{nanosec}</nanosec></leaseAnnouncement>
+          <leaseAnnouncement>{_duration(announcement_s)}</leaseAnnouncement>
         </discovery_config>
       </builtin>
     </rtps>
-  </participant>
+  </participant>{writer}
 </profiles>
 """
 
@@ -101,15 +113,17 @@ def participant_id(k: int) -> int:
     return FIRST_ID + int(k) % ID_COUNT
 
 
-def process_env(env: Mapping[str, str], folder: str | os.PathLike, pid: int) -> dict[str, str]:
+def process_env(env: Mapping[str, str], folder: str | os.PathLike, pid: int,
+                writer_heartbeat_s: float | None = None) -> dict[str, str]:
     """The variables that give one node process participant ID ``pid``: a profile
-    ``folder/fastdds_p<pid>.xml`` (announcement period ANNOUNCEMENT_S) named in ENV. {} when
+    ``folder/fastdds_p<pid>.xml`` (announcement period ANNOUNCEMENT_S; with
+    ``writer_heartbeat_s``, that writer heartbeat too: profile_xml) named in ENV. {} when
     ``env`` names a user's profile, which is kept."""
     if user_profile(env):
         return {}
     path = Path(folder) / f"fastdds_p{int(pid)}.xml"
     path.parent.mkdir(parents=True, exist_ok=True)
-    text = profile_xml(participant_id=pid)
+    text = profile_xml(participant_id=pid, writer_heartbeat_s=writer_heartbeat_s)
     if not path.exists() or path.read_text() != text:
         tmp = path.with_name(f"{path.name}.{os.getpid()}.tmp")
         tmp.write_text(text)

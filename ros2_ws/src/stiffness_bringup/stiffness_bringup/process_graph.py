@@ -381,19 +381,24 @@ class ProcessGraph:
         self._started = 0      # processes started so far: the next one's participant ID
 
     def start(self, name: str, cmd: Sequence[str], ready: str | None = None,
-              timeout: float = 30.0, cpus: Sequence[int] | None = None) -> NodeProcess:
+              timeout: float = 30.0, cpus: Sequence[int] | None = None,
+              env: Mapping[str, str] | None = None,
+              writer_heartbeat_s: float | None = None) -> NodeProcess:
         """Start ``cmd`` as node process ``name``; if ``ready`` is a regex, wait for it in the log.
-        The process gets the next participant ID of this graph (dds_profile.participant_id)
-        and, with ``cpus``, runs on those CPUs only (cpu_pinning; a node of the lock-stepped
-        chain without ``cpus`` gets $NSC_CHAIN_CPUS if set: cpu_pinning.chain_cpus)."""
-        proc = self._spawn(name, cmd, cpus, (name,))
+        The process gets the graph's environment (``env`` entries replace its entries), the next
+        participant ID of this graph (dds_profile.participant_id; ``writer_heartbeat_s``: its
+        reliable writers' heartbeat period too, dds_profile.profile_xml) and, with ``cpus``, runs
+        on those CPUs only (cpu_pinning; a node of the lock-stepped chain without ``cpus`` gets
+        $NSC_CHAIN_CPUS if set: cpu_pinning.chain_cpus)."""
+        proc = self._spawn(name, cmd, cpus, (name,), env, writer_heartbeat_s)
         self.nodes[name] = proc
         if ready:
             proc.wait_for(ready, timeout)
         return proc
 
     def _spawn(self, name: str, cmd: Sequence[str], cpus: Sequence[int] | None,
-               nodes: Sequence[str]) -> NodeProcess:
+               nodes: Sequence[str], env: Mapping[str, str] | None = None,
+               writer_heartbeat_s: float | None = None) -> NodeProcess:
         """A NodeProcess of ``cmd`` with the graph's environment and its next participant ID;
         without ``cpus``, $NSC_CHAIN_CPUS when every one of the process's ``nodes`` is of the
         lock-stepped chain (cpu_pinning.chain_cpus)."""
@@ -405,9 +410,10 @@ class ProcessGraph:
                     break
             if all(c for c, _ in chain) and len({c for c, _ in chain}) == 1:
                 cpus = chain[0][0]
-        env = dict(self.env)
-        env.update(dds_profile.process_env(self.env, self.log_dir,
-                                           dds_profile.participant_id(self._started)))
+        env = {**self.env, **(env or {})}
+        env.update(dds_profile.process_env(env, self.log_dir,
+                                           dds_profile.participant_id(self._started),
+                                           writer_heartbeat_s))
         self._started += 1
         return NodeProcess(name, cmd, env, self.log_dir, cpus)
 
@@ -450,9 +456,10 @@ class ProcessGraph:
         return views
 
     def start_python(self, name: str, code: str, ready: str | None = None,
-                     timeout: float = 30.0) -> NodeProcess:
-        """Run inline Python ``code`` as a process of the graph (used by tests and probes)."""
-        return self.start(name, [sys.executable, "-c", code], ready, timeout)
+                     timeout: float = 30.0, **kw) -> NodeProcess:
+        """Run inline Python ``code`` as a process of the graph (used by tests and probes);
+        ``kw``: :meth:`start`'s ``cpus``, ``env``, ``writer_heartbeat_s``."""
+        return self.start(name, [sys.executable, "-c", code], ready, timeout, **kw)
 
     def usage(self) -> dict[str, Usage | None]:
         """{node name: Usage} of every node process now (see :func:`cpu_fractions`); a node

@@ -135,18 +135,13 @@ def test_bad_output_fails_at_start_and_unresolvable_type_is_skipped(tmp_path):
         rec_ro = graph.start_node("stiffness_identification", "bag_recorder", name="rec_ro",
                                   params={"output": "/proc/not_here/run"})
         # a recorder that cannot see stiffness_msgs' interface files skips that topic
-        env = dict(graph.env)
-        env["AMENT_PREFIX_PATH"] = os.pathsep.join(
-            p for p in env.get("AMENT_PREFIX_PATH", "").split(os.pathsep)
+        prefixes = os.pathsep.join(
+            p for p in graph.env.get("AMENT_PREFIX_PATH", "").split(os.pathsep)
             if "stiffness_msgs" not in p)
         from stiffness_bringup.process_graph import executable, ros_args
         cmd = executable("stiffness_identification", "bag_recorder") + ros_args(
             {"output": str(tmp_path / "partial")}, name="rec_partial")
-        graph_env, graph.env = graph.env, env     # graph.start: env + the graph's DDS profile
-        try:
-            rec = graph.start("rec_partial", cmd)
-        finally:
-            graph.env = graph_env
+        rec = graph.start("rec_partial", cmd, env={"AMENT_PREFIX_PATH": prefixes})
         state_pub = graph.start_python("state_pub", STATE_PUBLISHER)
         assert rec_bad.proc.wait(timeout=30) == 2
         assert "already holds a bag" in rec_bad.log()

@@ -19,6 +19,27 @@ def test_profile_sets_the_announcement_period_and_the_participant_id():
     assert _rtps(dds_profile.profile_xml()).find("p:participantID", NS) is None
 
 
+def test_writer_heartbeat_only_when_asked():
+    root = ET.fromstring(dds_profile.profile_xml(0.2, participant_id=11, writer_heartbeat_s=0.1))
+    period = root.find("p:data_writer/p:times/p:heartbeatPeriod", NS)
+    assert (period.find("p:sec", NS).text, period.find("p:nanosec", NS).text) == ("0", "100000000")
+    assert root.find("p:data_writer", NS).get("is_default_profile") == "true"
+    assert root.find("p:participant/p:rtps/p:participantID", NS).text == "11"
+    assert ET.fromstring(dds_profile.profile_xml()).find("p:data_writer", NS) is None
+
+
+def test_start_takes_extra_environment_and_writer_heartbeat(tmp_path, monkeypatch):
+    for name in dds_profile.USER_ENV + (dds_profile.OURS_ENV,):
+        monkeypatch.delenv(name, raising=False)
+    with ProcessGraph(log_dir=tmp_path) as graph:
+        proc = graph.start_python("p", "import os; print(os.environ['NSC_X'], flush=True)",
+                                  ready="^x$", env={"NSC_X": "x"}, writer_heartbeat_s=0.1)
+        assert proc.proc.wait(10) == 0
+        assert "NSC_X" not in graph.env
+        assert "<heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec>" in \
+            (tmp_path / f"fastdds_p{dds_profile.participant_id(0)}.xml").read_text()
+
+
 def test_participant_ids_stay_apart_from_automatic_ones_and_below_ephemeral_ports():
     ids = [dds_profile.participant_id(k) for k in range(dds_profile.ID_COUNT)]
     assert len(set(ids)) == dds_profile.ID_COUNT and min(ids) == dds_profile.FIRST_ID

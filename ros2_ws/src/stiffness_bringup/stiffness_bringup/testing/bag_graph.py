@@ -6,13 +6,11 @@ import json
 import os
 import random
 import re
-import sys
 import textwrap
 import time
 from pathlib import Path
 
-from stiffness_bringup import dds_profile
-from stiffness_bringup.process_graph import MAX_DOMAIN_ID, NodeProcess, ProcessGraph
+from stiffness_bringup.process_graph import MAX_DOMAIN_ID, ProcessGraph
 
 #: The test topics: two JointStates and a Vector3Stamped, like the graph's 1 kHz topics.
 TOPICS = ("/joint_states", "/joint_commands", "/tcp_displacement")
@@ -127,28 +125,10 @@ def start_publisher(graph: ProcessGraph, name: str = "publisher", count: int = 3
     its start (start it beside the recorders, then ``wait_for("publisher waiting")``)."""
     code = PUBLISHER.format(count=count, rate=rate, reliability=reliability, subs=subs,
                             linger=linger)
-    if dds_profile.user_profile(graph.env):      # the user's profile is kept as it is
-        return graph.start_python(name, code, ready=ready)
-    # the graph's participant profile plus a writer heartbeat every PUBLISHER_HEARTBEAT_S s:
-    # the readers acknowledge the last messages at the next heartbeat, so wait_for_all_acked
-    # ends that long after the last message (Fast DDS's default period, 3 s, otherwise)
-    profile = graph.log_dir / f"fastdds_{name}.xml"
-    profile.parent.mkdir(parents=True, exist_ok=True)
-    ns = int(round(PUBLISHER_HEARTBEAT_S * 1e9))
-    profile.write_text(dds_profile.profile_xml().replace("</profiles>", f"""\
-  <data_writer profile_name="seq_publisher" is_default_profile="true">
-    <times><heartbeatPeriod><sec>0</sec><nanosec>{ns}</nanosec></heartbeatPeriod></times>
-  </data_writer>
-</profiles>"""))
-    env = dict(graph.env)
-    for var in dds_profile.USER_ENV + (dds_profile.OURS_ENV,):
-        env.pop(var, None)
-    env[dds_profile.ENV] = str(profile)    # participant ID: automatic (< dds_profile.FIRST_ID)
-    proc = NodeProcess(name, [sys.executable, "-c", code], env, graph.log_dir)
-    graph.nodes[name] = proc
-    if ready:
-        proc.wait_for(ready)
-    return proc
+    # a writer heartbeat every PUBLISHER_HEARTBEAT_S s: the readers acknowledge the last
+    # messages at the next heartbeat, so wait_for_all_acked ends that long after the last
+    # message (Fast DDS's default period, 3 s, otherwise; a user's profile is kept as it is)
+    return graph.start_python(name, code, ready=ready, writer_heartbeat_s=PUBLISHER_HEARTBEAT_S)
 
 
 def published_counts(proc) -> dict[str, int]:
